@@ -1,0 +1,67 @@
+cmake_minimum_required(VERSION 3.25)
+project(afsim VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(AFSIM_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(AFSIM_WERROR "Treat warnings as errors" ON)
+option(AFSIM_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(AFSIM_BUILD_BENCH "Build the Google Benchmark suite" ON)
+
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
+  # GCC 12 reports false -Wrestrict positives inside libstdc++ string concatenation.
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
+if(AFSIM_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(AFSIM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(SUNDIALS 6 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Threads REQUIRED)
+
+# Presets are data files in presets/; they are embedded into the library so the
+# binary works from any directory, and the files stay the editable source.
+set(AFSIM_PRESETS anselmino2015-af nsr korakianitis-shi-2006)
+set(AFSIM_PRESET_ENTRIES "")
+foreach(p IN LISTS AFSIM_PRESETS)
+  file(READ "${CMAKE_SOURCE_DIR}/presets/${p}.toml" content)
+  string(APPEND AFSIM_PRESET_ENTRIES "    {\"${p}\", R\"afsimpreset(${content})afsimpreset\"},\n")
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/presets/${p}.toml")
+endforeach()
+file(READ "${CMAKE_SOURCE_DIR}/data/reference/anselmino2015_table1.csv" AFSIM_REFERENCE_TABLE1)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/data/reference/anselmino2015_table1.csv")
+configure_file(cmake/embedded_data.cpp.in "${CMAKE_BINARY_DIR}/generated/embedded_data.cpp" @ONLY)
+configure_file(cmake/version.hpp.in "${CMAKE_BINARY_DIR}/generated/afsim/version.hpp" @ONLY)
+
+file(GLOB_RECURSE AFSIM_LIB_SOURCES CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/src/afsim/*.cpp")
+add_library(afsim_core STATIC ${AFSIM_LIB_SOURCES} "${CMAKE_BINARY_DIR}/generated/embedded_data.cpp")
+target_include_directories(afsim_core PUBLIC "${CMAKE_SOURCE_DIR}/src" "${CMAKE_BINARY_DIR}/generated")
+target_link_libraries(afsim_core PUBLIC SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared
+  SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
+  tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json Threads::Threads)
+
+add_executable(afsim app/main.cpp app/commands.cpp)
+target_link_libraries(afsim PRIVATE afsim_core CLI11::CLI11)
+
+if(AFSIM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(AFSIM_BUILD_BENCH)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    add_subdirectory(bench)
+  endif()
+endif()

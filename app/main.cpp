@@ -1,0 +1,44 @@
+// afsim: command-line front end over the afsim library.
+#include <csignal>
+#include <iostream>
+
+#include "afsim/version.hpp"
+#include "commands.hpp"
+
+namespace {
+extern "C" void on_signal(int) { afsim::app::cancel_flag().store(true); }
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+
+  CLI::App app{
+      "afsim: lumped-parameter simulator of the human circulation in atrial fibrillation and "
+      "sinus rhythm (reimplementation of Anselmino et al. 2015, PLoS ONE 10(3): e0119868)"};
+  app.set_version_flag("--version", std::string("afsim ") + afsim::kVersion);
+  app.require_subcommand(1);
+  app.footer(
+      "Exit codes: 0 ok, 1 simulation failure, 2 usage or input error, 130 interrupted.\n"
+      "Run 'afsim <command> --help' for the options of a command.");
+  afsim::app::add_run_command(app);
+  afsim::app::add_params_command(app);
+  afsim::app::add_presets_command(app);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);
+    std::cerr << "afsim: error: " << e.what() << " (see afsim --help)\n";
+    return afsim::app::kInputError;
+  }
+  // Sub-command callbacks store their exit code here (see commands.cpp).
+  extern int afsim_command_exit_code;
+  return afsim_command_exit_code;
+}

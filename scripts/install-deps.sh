@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages afsim needs to build, test and plot. Idempotent: it only
+# calls apt-get when a package is missing. Run as root (or with sudo available).
+set -euo pipefail
+
+PACKAGES=(
+  build-essential cmake            # compiler and build system
+  libsundials-dev                  # CVODES: stiff BDF integrator with root finding
+  libcli11-dev                     # command-line parsing
+  libtomlplusplus-dev              # TOML config files
+  nlohmann-json3-dev               # summary.json output
+  libgtest-dev googletest          # unit and end-to-end tests (GoogleTest/CTest)
+  libbenchmark-dev                 # Google Benchmark microbenchmarks
+  gnuplot-nox                      # figures of the study
+  clang clang-format               # sanitizer/fuzz builds and formatting checks
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  exit 0
+fi
+echo "install-deps: installing ${missing[*]}"
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

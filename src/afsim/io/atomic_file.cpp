@@ -1,0 +1,88 @@
+#include "afsim/io/atomic_file.hpp"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <fstream>
+#include <mutex>
+#include <set>
+#include <system_error>
+
+namespace afsim {
+
+namespace {
+std::mutex& registry_mutex() {
+  static std::mutex m;
+  return m;
+}
+std::set<std::filesystem::path>& registry() {
+  static std::set<std::filesystem::path> r;
+  return r;
+}
+std::atomic<unsigned> counter{0};
+}  // namespace
+
+AtomicFile::AtomicFile(std::filesystem::path target) : target_(std::move(target)) {
+  tmp_ = target_.parent_path() /
+         ("." + target_.filename().string() + ".tmp-" + std::to_string(::getpid()) + "-" +
+          std::to_string(counter.fetch_add(1)));
+  {
+    std::lock_guard lock(registry_mutex());
+    registry().insert(tmp_);
+  }
+  out_.open(tmp_, std::ios::binary | std::ios::trunc);
+  if (!out_) throw OutputError(target_.string() + ": cannot create output file");
+}
+
+AtomicFile::~AtomicFile() {
+  if (!committed_) {
+    out_.close();
+    std::error_code ec;
+    std::filesystem::remove(tmp_, ec);
+  }
+  std::lock_guard lock(registry_mutex());
+  registry().erase(tmp_);
+}
+
+void AtomicFile::commit() {
+  out_.flush();
+  if (!out_) throw OutputError(target_.string() + ": write failed");
+  out_.close();
+  std::error_code ec;
+  std::filesystem::rename(tmp_, target_, ec);
+  if (ec) throw OutputError(target_.string() + ": cannot rename temporary file: " + ec.message());
+  committed_ = true;
+}
+
+void write_file_atomically(const std::filesystem::path& target, const std::string& content) {
+  AtomicFile f(target);
+  f.stream() << content;
+  f.commit();
+}
+
+bool prepare_output_directory(const std::filesystem::path& dir) {
+  std::error_code ec;
+  const bool existed = std::filesystem::exists(dir, ec);
+  if (existed && !std::filesystem::is_directory(dir, ec))
+    throw OutputError(dir.string() + ": output path exists and is not a directory");
+  if (!existed && !std::filesystem::create_directories(dir, ec))
+    throw OutputError(dir.string() + ": cannot create output directory: " + ec.message());
+  // Probe with a real file: access(2) says yes to root even where writes fail.
+  const auto probe = dir / (".afsim-probe-" + std::to_string(::getpid()));
+  {
+    std::ofstream f(probe);
+    if (!f) throw OutputError(dir.string() + ": output directory is not writable");
+  }
+  std::filesystem::remove(probe, ec);
+  return !existed;
+}
+
+void remove_registered_temporaries() noexcept {
+  std::lock_guard lock(registry_mutex());
+  for (const auto& p : registry()) {
+    std::error_code ec;
+    std::filesystem::remove(p, ec);
+  }
+}
+
+}  // namespace afsim

@@ -1,0 +1,46 @@
+#pragma once
+// An output file that appears complete or not at all: it is written to a hidden temporary
+// name in the same directory and renamed over the target by commit(). If commit() never
+// runs (error, exception, interruption) the destructor removes the temporary.
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace afsim {
+
+class OutputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class AtomicFile {
+ public:
+  explicit AtomicFile(std::filesystem::path target);
+  ~AtomicFile();
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+
+  std::ostream& stream() { return out_; }
+  /// Flushes, closes and renames onto the target; throws OutputError on any I/O failure.
+  void commit();
+  const std::filesystem::path& target() const { return target_; }
+  const std::filesystem::path& temporary() const { return tmp_; }
+
+ private:
+  std::filesystem::path target_;
+  std::filesystem::path tmp_;
+  std::ofstream out_;
+  bool committed_ = false;
+};
+
+/// Writes `content` to `target` atomically.
+void write_file_atomically(const std::filesystem::path& target, const std::string& content);
+
+/// Creates `dir` (and parents) and checks it is writable; throws OutputError naming it.
+/// Returns true if the directory was created by this call.
+bool prepare_output_directory(const std::filesystem::path& dir);
+
+/// Removes every temporary file still registered (used by the signal handler's caller).
+void remove_registered_temporaries() noexcept;
+
+}  // namespace afsim

@@ -1,0 +1,401 @@
+#include "afsim/io/config_loader.hpp"
+
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <variant>
+
+#include "afsim/io/embedded_data.hpp"
+#include "afsim/io/parameter_schema.hpp"
+#include "afsim/rhythm/emg_distribution.hpp"
+
+namespace afsim {
+
+namespace {
+
+struct Value {
+  std::variant<double, std::int64_t, bool, std::string> v;
+  std::string origin;  ///< "file:line"
+  bool is_number() const {
+    return std::holds_alternative<double>(v) || std::holds_alternative<std::int64_t>(v);
+  }
+  double as_double() const {
+    return std::holds_alternative<double>(v) ? std::get<double>(v)
+                                             : static_cast<double>(std::get<std::int64_t>(v));
+  }
+  std::string type_name() const {
+    switch (v.index()) {
+      case 0: return "a float";
+      case 1: return "an integer";
+      case 2: return "a boolean";
+      default: return "a string";
+    }
+  }
+};
+using FlatConfig = std::map<std::string, Value>;
+
+std::string origin_of(const toml::node& n, const std::string& source) {
+  const auto& s = n.source();
+  return s.begin.line > 0 ? source + ":" + std::to_string(s.begin.line) : source;
+}
+
+void flatten(const toml::table& t, const std::string& prefix, const std::string& source,
+             FlatConfig& out) {
+  for (auto&& [k, node] : t) {
+    const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+    if (const auto* sub = node.as_table()) {
+      flatten(*sub, key, source, out);
+      continue;
+    }
+    Value val;
+    val.origin = origin_of(node, source);
+    if (auto d = node.value_exact<double>()) {
+      val.v = *d;
+    } else if (auto i = node.value_exact<std::int64_t>()) {
+      val.v = *i;
+    } else if (auto b = node.value_exact<bool>()) {
+      val.v = *b;
+    } else if (auto s = node.value_exact<std::string>()) {
+      val.v = *s;
+    } else {
+      throw ConfigError(val.origin + ": key '" + key +
+                        "' has an unsupported type (arrays, tables in arrays and dates are not "
+                        "configuration values)");
+    }
+    out[key] = std::move(val);
+  }
+}
+
+FlatConfig parse_toml(std::string_view text, const std::string& source) {
+  try {
+    const toml::table t = toml::parse(text, source);
+    FlatConfig out;
+    flatten(t, "", source, out);
+    return out;
+  } catch (const toml::parse_error& e) {
+    std::ostringstream os;
+    os << source;
+    if (e.source().begin.line > 0) os << ':' << e.source().begin.line;
+    os << ": TOML syntax error: " << e.description();
+    throw ConfigError(os.str());
+  }
+}
+
+std::optional<std::string_view> preset_text(std::string_view name) {
+  for (const auto& [n, text] : embedded::presets())
+    if (n == name) return text;
+  return std::nullopt;
+}
+
+std::string join_presets() {
+  std::string s;
+  for (const auto& n : preset_names()) s += (s.empty() ? "" : ", ") + n;
+  return s;
+}
+
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j)
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] != b[j - 1])});
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+std::string closest_key(const std::string& key) {
+  std::string best;
+  std::size_t best_d = std::string::npos;
+  for (const auto& k : parameter_keys()) {
+    const std::size_t d = edit_distance(key, k);
+    if (d < best_d) best_d = d, best = k;
+  }
+  return best;
+}
+
+/// Resolves a layer's `base` chain into a flat map (base first, then the layer).
+FlatConfig resolve_preset(std::string_view name, int depth = 0) {
+  if (depth > 8) throw ConfigError("preset base chain too deep at '" + std::string(name) + "'");
+  const auto text = preset_text(name);
+  if (!text)
+    throw ConfigError("unknown preset '" + std::string(name) + "' (available: " + join_presets() +
+                      ")");
+  FlatConfig layer = parse_toml(*text, "preset " + std::string(name));
+  FlatConfig out;
+  if (auto it = layer.find("base"); it != layer.end())
+    out = resolve_preset(std::get<std::string>(it->second.v), depth + 1);
+  for (auto& [k, v] : layer) out[k] = v;
+  return out;
+}
+
+std::string describe_range(const Range& r, std::string_view unit) {
+  std::ostringstream os;
+  const bool lo = std::isfinite(r.min), hi = std::isfinite(r.max);
+  if (lo && hi)
+    os << (r.min_exclusive ? "(" : "[") << r.min << ", " << r.max << (r.max_exclusive ? ")" : "]");
+  else if (lo)
+    os << (r.min_exclusive ? "> " : ">= ") << r.min;
+  else if (hi)
+    os << (r.max_exclusive ? "< " : "<= ") << r.max;
+  else
+    os << "any finite number";
+  if (!unit.empty() && unit != "1") os << ' ' << unit;
+  return os.str();
+}
+
+std::string dotted(std::string_view section, std::string_view name) {
+  return std::string(section) + "." + std::string(name);
+}
+
+/// Fills Parameters from the flat map, checking presence, type and range of every key.
+struct Loader {
+  const FlatConfig& cfg;
+  std::set<std::string> used;
+
+  const Value& get(const std::string& key) {
+    auto it = cfg.find(key);
+    if (it == cfg.end())
+      throw ConfigError("missing key '" + key +
+                        "' (start the file with base = \"<preset>\" to inherit it, presets: " +
+                        join_presets() + ")");
+    used.insert(key);
+    return it->second;
+  }
+  void number(std::string_view sec, std::string_view name, double& f, std::string_view unit,
+              const Range& r) {
+    const std::string key = dotted(sec, name);
+    const Value& v = get(key);
+    if (!v.is_number())
+      throw ConfigError(v.origin + ": key '" + key + "' must be a number (" + std::string(unit) +
+                        "), got " + v.type_name());
+    const double x = v.as_double();
+    if (!std::isfinite(x) || !r.contains(x)) {
+      std::ostringstream os;
+      os << v.origin << ": key '" << key << "' = " << x << " is out of range: must be "
+         << describe_range(r, unit);
+      throw ConfigError(os.str());
+    }
+    f = x;
+  }
+  void integer(std::string_view sec, std::string_view name, std::int64_t& f,
+               std::string_view unit, const Range& r) {
+    const std::string key = dotted(sec, name);
+    const Value& v = get(key);
+    if (!std::holds_alternative<std::int64_t>(v.v))
+      throw ConfigError(v.origin + ": key '" + key + "' must be an integer, got " + v.type_name());
+    const auto x = std::get<std::int64_t>(v.v);
+    if (!r.contains(static_cast<double>(x)))
+      throw ConfigError(v.origin + ": key '" + key + "' = " + std::to_string(x) +
+                        " is out of range: must be " + describe_range(r, unit));
+    f = x;
+  }
+  void seed(std::string_view sec, std::string_view name, std::uint64_t& f) {
+    std::int64_t x = 0;
+    integer(sec, name, x, "1", Range::closed(0, 9.2e18));
+    f = static_cast<std::uint64_t>(x);
+  }
+  void flag(std::string_view sec, std::string_view name, bool& f) {
+    const std::string key = dotted(sec, name);
+    const Value& v = get(key);
+    if (!std::holds_alternative<bool>(v.v))
+      throw ConfigError(v.origin + ": key '" + key + "' must be true or false, got " +
+                        v.type_name());
+    f = std::get<bool>(v.v);
+  }
+  template <class E, class T>
+  void choice(std::string_view sec, std::string_view name, E& f, const T& table) {
+    const std::string key = dotted(sec, name);
+    const Value& v = get(key);
+    std::string names;
+    for (const auto& [n, e] : table) names += (names.empty() ? "" : ", ") + std::string(n);
+    if (!std::holds_alternative<std::string>(v.v))
+      throw ConfigError(v.origin + ": key '" + key + "' must be one of " + names + ", got " +
+                        v.type_name());
+    for (const auto& [n, e] : table)
+      if (n == std::get<std::string>(v.v)) {
+        f = e;
+        return;
+      }
+    throw ConfigError(v.origin + ": key '" + key + "' = \"" + std::get<std::string>(v.v) +
+                      "\" is not one of " + names);
+  }
+};
+
+struct KeyCollector {
+  std::vector<std::string> keys;
+  void number(std::string_view s, std::string_view n, const double&, std::string_view,
+              const Range&) {
+    keys.push_back(dotted(s, n));
+  }
+  void integer(std::string_view s, std::string_view n, const std::int64_t&, std::string_view,
+               const Range&) {
+    keys.push_back(dotted(s, n));
+  }
+  void seed(std::string_view s, std::string_view n, const std::uint64_t&) {
+    keys.push_back(dotted(s, n));
+  }
+  void flag(std::string_view s, std::string_view n, const bool&) { keys.push_back(dotted(s, n)); }
+  template <class E, class T>
+  void choice(std::string_view s, std::string_view n, const E&, const T&) {
+    keys.push_back(dotted(s, n));
+  }
+};
+
+struct TomlWriter {
+  std::ostringstream os;
+  std::string section;
+  void begin(std::string_view s) {
+    if (s == section) return;
+    section = std::string(s);
+    os << "\n[" << s << "]\n";
+  }
+  void number(std::string_view s, std::string_view n, const double& f, std::string_view unit,
+              const Range&) {
+    begin(s);
+    std::ostringstream v;
+    v.precision(17);
+    v << f;
+    std::string t = v.str();
+    if (t.find_first_of(".eE") == std::string::npos && t.find("inf") == std::string::npos)
+      t += ".0";
+    os << n << " = " << t;
+    if (!unit.empty() && unit != "1") os << "  # " << unit;
+    os << '\n';
+  }
+  void integer(std::string_view s, std::string_view n, const std::int64_t& f, std::string_view,
+               const Range&) {
+    begin(s);
+    os << n << " = " << f << '\n';
+  }
+  void seed(std::string_view s, std::string_view n, const std::uint64_t& f) {
+    begin(s);
+    os << n << " = " << f << '\n';
+  }
+  void flag(std::string_view s, std::string_view n, const bool& f) {
+    begin(s);
+    os << n << " = " << (f ? "true" : "false") << '\n';
+  }
+  template <class E, class T>
+  void choice(std::string_view s, std::string_view n, const E& f, const T& table) {
+    begin(s);
+    for (const auto& [name, e] : table)
+      if (e == f) os << n << " = \"" << name << "\"\n";
+  }
+};
+
+std::string read_file(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ConfigError(path.string() + ": cannot read config file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+}  // namespace
+
+std::vector<std::string> preset_names() {
+  std::vector<std::string> out;
+  for (const auto& [n, text] : embedded::presets()) out.emplace_back(n);
+  return out;
+}
+
+std::vector<std::string> parameter_keys() {
+  KeyCollector c;
+  const Parameters p;
+  visit_parameters(p, c);
+  return c.keys;
+}
+
+std::string parameters_to_toml(const Parameters& p) {
+  TomlWriter w;
+  w.os << "# afsim resolved parameter set\nname = \"" << p.preset << "\"\n";
+  visit_parameters(p, w);
+  return w.os.str();
+}
+
+Parameters load_parameters(const ConfigRequest& req) {
+  FlatConfig file_layer;
+  std::string file_name;
+  if (req.file) {
+    file_name = req.file->string();
+    file_layer = parse_toml(read_file(*req.file), file_name);
+  }
+  std::optional<std::string> base = req.preset;
+  if (auto it = file_layer.find("base"); it != file_layer.end()) {
+    if (!std::holds_alternative<std::string>(it->second.v))
+      throw ConfigError(it->second.origin + ": key 'base' must be a preset name string");
+    base = std::get<std::string>(it->second.v);
+  }
+  if (!req.file && !base) base = "anselmino2015-af";
+
+  FlatConfig cfg;
+  if (base) cfg = resolve_preset(*base);
+  for (auto& [k, v] : file_layer) cfg[k] = v;
+  for (const auto& o : req.overrides) {
+    if (o.find('=') == std::string::npos)
+      throw ConfigError("--set '" + o + "': expected KEY=VALUE, e.g. rhythm.hr_bpm=90");
+    FlatConfig layer = parse_toml(o, "--set '" + o + "'");
+    for (auto& [k, v] : layer) cfg[k] = v;
+  }
+
+  Parameters p;
+  Loader loader{cfg, {}};
+  const auto keys = parameter_keys();
+  const std::set<std::string> known(keys.begin(), keys.end());
+  for (const auto& [k, v] : cfg) {
+    if (k == "base" || k == "name") continue;
+    if (!known.count(k))
+      throw ConfigError(v.origin + ": unknown key '" + k + "' (did you mean '" + closest_key(k) +
+                        "'?)");
+  }
+  visit_parameters(p, loader);
+  if (auto it = cfg.find("name"); it != cfg.end() && std::holds_alternative<std::string>(it->second.v))
+    p.preset = std::get<std::string>(it->second.v);
+  else
+    p.preset = base.value_or(file_name);
+  validate_parameters(p);
+  return p;
+}
+
+void validate_parameters(const Parameters& p) {
+  const std::pair<const char*, const ValveParameters*> valves[] = {
+      {"mitral", &p.valves.mitral},
+      {"aortic", &p.valves.aortic},
+      {"tricuspid", &p.valves.tricuspid},
+      {"pulmonary", &p.valves.pulmonary}};
+  for (const auto& [name, v] : valves)
+    if (!(v->theta_min_deg < v->theta_max_deg))
+      throw ConfigError(std::string("valves.") + name + ": theta_min_deg (" +
+                        std::to_string(v->theta_min_deg) + ") must be below theta_max_deg (" +
+                        std::to_string(v->theta_max_deg) + ")");
+  if (p.valves.model == ValveModel::ideal && p.simulation.closure == ClosureDefinition::angle)
+    throw ConfigError(
+        "simulation.closure = \"angle\" needs valves.model = \"dynamic\" (ideal valves have no "
+        "leaflet angle)");
+  const double mean_rr = 60.0 / p.rhythm.hr_bpm;
+  if (p.rhythm.kind == RhythmKind::af) {
+    const auto [lo, hi] = emg_admissible_hr_range_bpm(p.rhythm.af_cv, p.rhythm.af_gamma_slope_per_s2,
+                                                      p.rhythm.af_gamma_intercept_per_s);
+    if (!(p.rhythm.hr_bpm > lo && p.rhythm.hr_bpm < hi)) {
+      std::ostringstream os;
+      os.precision(4);
+      os << "rhythm.hr_bpm = " << p.rhythm.hr_bpm
+         << " is outside the range where the AF RR distribution exists for af_cv = "
+         << p.rhythm.af_cv << ": must be in (" << lo << ", " << hi << ") bpm";
+      throw ConfigError(os.str());
+    }
+  }
+  if (p.rhythm.rr_min_s >= mean_rr)
+    throw ConfigError("rhythm.rr_min_s (" + std::to_string(p.rhythm.rr_min_s) +
+                      " s) must be below the mean RR 60/hr_bpm (" + std::to_string(mean_rr) +
+                      " s)");
+}
+
+}  // namespace afsim

@@ -1,0 +1,159 @@
+#pragma once
+// The single list of configuration keys: name, unit, admissible range, and the field of
+// Parameters each fills. Loading, validation, printing and JSON output all walk this list.
+//
+// A visitor provides:
+//   number(key, double& field, unit, Range)
+//   integer(key, int64_t& field, unit, Range)    (also used for the uint64 seed)
+//   flag(key, bool& field)
+//   choice(key, Enum& field, table of {"name", Enum::value})
+#include <cstdint>
+#include <array>
+#include <limits>
+#include <string_view>
+#include <utility>
+
+#include "afsim/model/parameters.hpp"
+
+namespace afsim {
+
+struct Range {
+  double min = -std::numeric_limits<double>::infinity();
+  double max = std::numeric_limits<double>::infinity();
+  bool min_exclusive = false;
+  bool max_exclusive = false;
+
+  static Range positive() { return {0.0, std::numeric_limits<double>::infinity(), true, false}; }
+  static Range non_negative() { return {0.0, std::numeric_limits<double>::infinity()}; }
+  static Range closed(double lo, double hi) { return {lo, hi}; }
+  bool contains(double v) const {
+    if (min_exclusive ? !(v > min) : !(v >= min)) return false;
+    if (max_exclusive ? !(v < max) : !(v <= max)) return false;
+    return true;
+  }
+};
+
+template <class E, std::size_t N>
+using ChoiceTable = std::array<std::pair<std::string_view, E>, N>;
+
+inline constexpr ChoiceTable<ValveModel, 2> kValveModels = {{{"dynamic", ValveModel::dynamic},
+                                                         {"ideal", ValveModel::ideal}}};
+inline constexpr ChoiceTable<SystoleScaling, 3> kSystoleScalings = {{
+    {"sqrt_rr", SystoleScaling::sqrt_rr},
+    {"linear_rr", SystoleScaling::linear_rr},
+    {"fixed", SystoleScaling::fixed}}};
+inline constexpr ChoiceTable<RhythmKind, 3> kRhythmKinds = {{
+    {"af", RhythmKind::af}, {"nsr", RhythmKind::nsr}, {"fixed", RhythmKind::fixed}}};
+inline constexpr ChoiceTable<ContractilityModulation, 3> kModulations = {{
+    {"none", ContractilityModulation::none},
+    {"mean_preserving", ContractilityModulation::mean_preserving},
+    {"absolute", ContractilityModulation::absolute}}};
+inline constexpr ChoiceTable<ClosureDefinition, 2> kClosures = {{{"flow", ClosureDefinition::flow},
+                                                             {"angle", ClosureDefinition::angle}}};
+
+template <class P, class V>
+void visit_parameters(P& p, V&& v) {
+  const Range pos = Range::positive();
+  const Range nonneg = Range::non_negative();
+  auto chamber = [&](const char* prefix, auto& c) {
+    const std::string_view pre(prefix);
+    v.number(pre, "E_active_mmHg_per_ml", c.E_active_mmHg_per_ml, "mmHg/ml", nonneg);
+    v.number(pre, "E_passive_mmHg_per_ml", c.E_passive_mmHg_per_ml, "mmHg/ml", pos);
+    v.number(pre, "V0_ml", c.V0_ml, "ml", nonneg);
+  };
+  v.number("heart", "pressure_offset_mmHg", p.heart.pressure_offset_mmHg, "mmHg",
+           Range::closed(-50, 50));
+  chamber("heart.la", p.heart.la);
+  chamber("heart.lv", p.heart.lv);
+  chamber("heart.ra", p.heart.ra);
+  chamber("heart.rv", p.heart.rv);
+
+  v.number("activation", "T_vcp_at_1s_s", p.activation.T_vcp_at_1s_s, "s", Range{0, 1, true});
+  v.number("activation", "T_vrp_at_1s_s", p.activation.T_vrp_at_1s_s, "s", Range{0, 1, true});
+  v.choice("activation", "systole_scaling", p.activation.systole_scaling, kSystoleScalings);
+  v.flag("activation", "atria_active", p.activation.atria_active);
+  v.number("activation", "atrial_onset_fraction", p.activation.atrial_onset_fraction, "1",
+           Range::closed(0, 1));
+  v.number("activation", "atrial_duration_fraction", p.activation.atrial_duration_fraction, "1",
+           Range{0, 1, true});
+
+  v.choice("valves", "model", p.valves.model, kValveModels);
+  v.number("valves", "sqrt_regularisation_dP_mmHg", p.valves.sqrt_regularisation_dP_mmHg, "mmHg",
+           Range{0, 1, true, false});
+  auto valve = [&](const char* prefix, auto& w) {
+    const std::string_view pre(prefix);
+    v.number(pre, "CQ_ml_per_s_per_sqrt_mmHg", w.CQ_ml_per_s_per_sqrt_mmHg, "ml/(s mmHg^0.5)",
+             pos);
+    v.number(pre, "Kp_rad_per_s2_per_mmHg", w.Kp_rad_per_s2_per_mmHg, "rad/(s^2 mmHg)", nonneg);
+    v.number(pre, "Kf_per_s", w.Kf_per_s, "1/s", nonneg);
+    v.number(pre, "Kb_rad_per_s_per_ml", w.Kb_rad_per_s_per_ml, "rad/(s ml)", nonneg);
+    v.number(pre, "Kv_rad_per_s_per_ml", w.Kv_rad_per_s_per_ml, "rad/(s ml)", nonneg);
+    v.number(pre, "theta_min_deg", w.theta_min_deg, "deg", Range{0, 90, true, true});
+    v.number(pre, "theta_max_deg", w.theta_max_deg, "deg", Range{0, 90, true, false});
+  };
+  valve("valves.mitral", p.valves.mitral);
+  valve("valves.aortic", p.valves.aortic);
+  valve("valves.tricuspid", p.valves.tricuspid);
+  valve("valves.pulmonary", p.valves.pulmonary);
+
+  auto circuit = [&](const char* prefix, auto& c) {
+    const std::string pre(prefix);
+    const std::string sinus = pre + ".sinus", artery = pre + ".artery", veins = pre + ".veins";
+    v.number(sinus, "R_mmHg_s_per_ml", c.sinus.R_mmHg_s_per_ml, "mmHg s/ml", nonneg);
+    v.number(sinus, "C_ml_per_mmHg", c.sinus.C_ml_per_mmHg, "ml/mmHg", pos);
+    v.number(sinus, "L_mmHg_s2_per_ml", c.sinus.L_mmHg_s2_per_ml, "mmHg s^2/ml", pos);
+    v.number(artery, "R_mmHg_s_per_ml", c.artery.R_mmHg_s_per_ml, "mmHg s/ml", nonneg);
+    v.number(artery, "C_ml_per_mmHg", c.artery.C_ml_per_mmHg, "ml/mmHg", pos);
+    v.number(artery, "L_mmHg_s2_per_ml", c.artery.L_mmHg_s2_per_ml, "mmHg s^2/ml", pos);
+    v.number(pre, "arterioles_R_mmHg_s_per_ml", c.arterioles_R_mmHg_s_per_ml, "mmHg s/ml", nonneg);
+    v.number(pre, "capillaries_R_mmHg_s_per_ml", c.capillaries_R_mmHg_s_per_ml, "mmHg s/ml",
+             nonneg);
+    v.number(veins, "R_mmHg_s_per_ml", c.veins.R_mmHg_s_per_ml, "mmHg s/ml", pos);
+    v.number(veins, "C_ml_per_mmHg", c.veins.C_ml_per_mmHg, "ml/mmHg", pos);
+  };
+  circuit("systemic", p.systemic);
+  circuit("pulmonary", p.pulmonary);
+
+  v.choice("rhythm", "kind", p.rhythm.kind, kRhythmKinds);
+  v.number("rhythm", "hr_bpm", p.rhythm.hr_bpm, "bpm", Range::closed(20, 250));
+  v.number("rhythm", "af_cv", p.rhythm.af_cv, "1", Range{0, 1, true, true});
+  v.number("rhythm", "af_gamma_slope_per_s2", p.rhythm.af_gamma_slope_per_s2, "1/s^2", Range{});
+  v.number("rhythm", "af_gamma_intercept_per_s", p.rhythm.af_gamma_intercept_per_s, "1/s",
+           Range{});
+  v.number("rhythm", "nsr_cv", p.rhythm.nsr_cv, "1", Range{0, 1, false, true});
+  v.number("rhythm", "rr_min_s", p.rhythm.rr_min_s, "s", Range{0, 2, false, true});
+
+  v.choice("contractility", "modulation", p.contractility.modulation, kModulations);
+  v.number("contractility", "ratio_coefficient_mmHg_per_ml",
+           p.contractility.ratio_coefficient_mmHg_per_ml, "mmHg/ml", Range{});
+  v.number("contractility", "offset_mmHg_per_ml", p.contractility.offset_mmHg_per_ml, "mmHg/ml",
+           Range{});
+
+  auto& ic = p.initial;
+  v.number("initial", "V_la_ml", ic.V_la_ml, "ml", nonneg);
+  v.number("initial", "V_lv_ml", ic.V_lv_ml, "ml", nonneg);
+  v.number("initial", "V_ra_ml", ic.V_ra_ml, "ml", nonneg);
+  v.number("initial", "V_rv_ml", ic.V_rv_ml, "ml", nonneg);
+  v.number("initial", "P_sas_mmHg", ic.P_sas_mmHg, "mmHg", Range::closed(-50, 400));
+  v.number("initial", "P_sat_mmHg", ic.P_sat_mmHg, "mmHg", Range::closed(-50, 400));
+  v.number("initial", "P_svn_mmHg", ic.P_svn_mmHg, "mmHg", Range::closed(-50, 400));
+  v.number("initial", "P_pas_mmHg", ic.P_pas_mmHg, "mmHg", Range::closed(-50, 400));
+  v.number("initial", "P_pat_mmHg", ic.P_pat_mmHg, "mmHg", Range::closed(-50, 400));
+  v.number("initial", "P_pvn_mmHg", ic.P_pvn_mmHg, "mmHg", Range::closed(-50, 400));
+
+  v.number("solver", "rtol", p.solver.rtol, "1", Range{0, 1e-2, true, false});
+  v.number("solver", "atol", p.solver.atol, "state units", Range{0, 1, true, false});
+  v.number("solver", "max_step_s", p.solver.max_step_s, "s", Range::closed(0, 10));
+  v.integer("solver", "max_steps_per_beat", p.solver.max_steps_per_beat, "1",
+            Range::closed(100, 1e9));
+
+  v.integer("simulation", "beats", p.simulation.beats, "1", Range::closed(1, 1e8));
+  v.integer("simulation", "transient_beats", p.simulation.transient_beats, "1",
+            Range::closed(0, 1e6));
+  v.seed("simulation", "seed", p.simulation.seed);
+  v.choice("simulation", "closure", p.simulation.closure, kClosures);
+  v.number("simulation", "steady_state_tolerance", p.simulation.steady_state_tolerance, "1",
+           Range{0, 1, true, false});
+}
+
+}  // namespace afsim

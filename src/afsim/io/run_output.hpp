@@ -1,0 +1,47 @@
+#pragma once
+// Output formats of `afsim run` (documented in README.md, "Output formats"):
+//   beats.csv   one row per collected beat: beat, onset_s, RR_s, HR_bpm, then the 29 index keys
+//               (temporal keys hold the beat mean of the signal)
+//   summary.json  {"indexes": {key: {mean, sd, unit, kind}}, seed, version, preset, parameters,
+//               beats, transient_beats, wall_seconds, solver: {...}, ...}
+//   trace.csv   t_s, every state (V_lv_ml, P_sas_mmHg, Q_sas_mlps, theta_ao_rad, ...) and the
+//               algebraic pressures and valve flows (P_lv_mmHg, Q_ao_mlps, ...)
+// CSV files start with '#' comment lines carrying the version, seed, preset and parameters.
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <memory>
+#include <ostream>
+#include <string>
+
+#include "afsim/io/atomic_file.hpp"
+#include "afsim/simulation/run.hpp"
+
+namespace afsim {
+
+nlohmann::json parameters_to_json(const Parameters& p);
+nlohmann::json summary_to_json(const RunSummary& s, const Parameters& p);
+/// "# afsim <version> ..." provenance lines for CSV outputs.
+std::string csv_provenance(const Parameters& p);
+
+class BeatsCsvWriter {
+ public:
+  BeatsCsvWriter(const std::filesystem::path& path, const Parameters& p);
+  void write(const BeatRecord& r);
+  void commit() { file_.commit(); }
+
+ private:
+  AtomicFile file_;
+};
+
+class TraceCsvWriter final : public TraceSink {
+ public:
+  TraceCsvWriter(const std::filesystem::path& path, const Parameters& p);
+  void sample(double t_s, const State& y, const Derived& d) override;
+  void commit() { file_.commit(); }
+
+ private:
+  AtomicFile file_;
+};
+
+}  // namespace afsim

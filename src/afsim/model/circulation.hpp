@@ -1,0 +1,87 @@
+#pragma once
+// The closed loop (SPEC section 1):
+//   la -(mitral)-> lv -(aortic)-> sas -> sat -> [sar, scp] -> svn -> ra -(tricuspid)-> rv
+//   -(pulmonary)-> pas -> pat -> [par, pcp] -> pvn -> la
+// 22 ODE states: 4 chamber volumes, sinus and artery (P, Q) of both circuits, venous
+// pressures, and (theta, omega) of the four valves. Units: ml, mmHg, ml/s, rad, rad/s.
+//   dV_la = Q_pvn - Q_mi     dV_lv = Q_mi - Q_ao     dV_ra = Q_svn - Q_ti   dV_rv = Q_ti - Q_po
+//   Q_svn = (P_svn - P_ra) / R_svn                   Q_pvn = (P_pvn - P_la) / R_pvn
+// Total blood volume sum(V_chambers) + sum(C P) is an exact invariant of these equations.
+#include <array>
+#include <cstddef>
+#include <string_view>
+
+#include "afsim/model/activation.hpp"
+#include "afsim/model/chamber.hpp"
+#include "afsim/model/parameters.hpp"
+#include "afsim/model/valve.hpp"
+#include "afsim/model/vessel.hpp"
+
+namespace afsim {
+
+namespace state {
+enum : std::size_t {
+  V_la, V_lv, V_ra, V_rv,
+  P_sas, Q_sas, P_sat, Q_sat, P_svn,
+  P_pas, Q_pas, P_pat, Q_pat, P_pvn,
+  theta_mi, theta_ao, theta_ti, theta_po,
+  omega_mi, omega_ao, omega_ti, omega_po,
+  count
+};
+}  // namespace state
+inline constexpr std::size_t kStateCount = state::count;
+using State = std::array<double, kStateCount>;
+
+enum class ValveId : std::size_t { mitral, aortic, tricuspid, pulmonary };
+inline constexpr std::size_t kValveCount = 4;
+
+/// Names of the states for trace output (e.g. "V_lv_ml", "theta_ao_rad").
+const std::array<std::string_view, kStateCount>& state_names();
+
+/// What the heart does during one beat: timing, contractility and atrial bumps.
+struct BeatDrive {
+  VentricularTiming ventricle;
+  double E_lv_active_mmHg_per_ml = 0;  ///< may vary beat to beat (contractility modulation)
+  AtrialBump atrial_previous;          ///< bump of the previous beat (may wrap into this one)
+  AtrialBump atrial_current;
+};
+
+/// Algebraic quantities at one instant.
+struct Derived {
+  double P_la = 0, P_lv = 0, P_ra = 0, P_rv = 0;
+  double Q_mi = 0, Q_ao = 0, Q_ti = 0, Q_po = 0, Q_svn = 0, Q_pvn = 0;
+  double dP_lv_dt = 0;
+  std::array<double, kValveCount> dP{};     ///< upstream - downstream pressure per valve
+  std::array<double, kValveCount> accel{};  ///< free-leaflet angular acceleration
+};
+
+class Circulation {
+ public:
+  explicit Circulation(const Parameters& p);
+
+  /// dy/dt at (t, y) for the given beat drive and leaflet states; fills `d` if non-null.
+  void derivatives(double t_s, const double* y, double* dydt, const BeatDrive& drive,
+                   const std::array<LeafletState, kValveCount>& leaflets,
+                   Derived* d = nullptr) const;
+  /// Algebraic quantities only (pressures, flows, valve forces).
+  Derived derived(double t_s, const double* y, const BeatDrive& drive) const;
+
+  State initial_state() const;
+  double total_volume_ml(const double* y) const;
+
+  const Valve& valve(ValveId v) const { return valves_[static_cast<std::size_t>(v)]; }
+  bool ideal_valves() const { return valves_[0].ideal; }
+  const Chamber& lv() const { return lv_; }
+  double C_sas() const { return sas_.C_ml_per_mmHg; }
+  double C_pas() const { return pas_.C_ml_per_mmHg; }
+
+ private:
+  Chamber la_, lv_, ra_, rv_;
+  bool atria_active_;
+  std::array<Valve, kValveCount> valves_;
+  RlcSegment sas_, sat_, pas_, pat_;
+  RcSegment svn_, pvn_;
+  InitialConditions initial_;
+};
+
+}  // namespace afsim

@@ -1,0 +1,139 @@
+#pragma once
+// The complete, resolved parameter set of one simulation.
+//
+// Every value carries its unit in its name. Values are never defaulted in code:
+// they come from a preset file (presets/*.toml) or a user config layered on one,
+// through the schema in io/parameter_schema.hpp, which is the single list of
+// keys, units and admissible ranges.
+#include <cstdint>
+#include <string>
+
+namespace afsim {
+
+/// Time-varying elastance chamber: P = p0 + (E_passive + E_active * e(t)) * (V - V0).
+struct ChamberParameters {
+  double E_active_mmHg_per_ml = 0;   ///< active amplitude E_A (E_max = E_A + E_B)
+  double E_passive_mmHg_per_ml = 0;  ///< baseline (minimum) elastance E_B
+  double V0_ml = 0;                  ///< unstressed volume
+};
+
+/// Korakianitis-Shi dynamic valve (SPEC section 3).
+struct ValveParameters {
+  double CQ_ml_per_s_per_sqrt_mmHg = 0;  ///< flow coefficient
+  double Kp_rad_per_s2_per_mmHg = 0;     ///< pressure force
+  double Kf_per_s = 0;                   ///< friction
+  double Kb_rad_per_s_per_ml = 0;        ///< flow drag ("blood motion")
+  double Kv_rad_per_s_per_ml = 0;        ///< downstream vortex (forward flow only)
+  double theta_min_deg = 0;              ///< closed stop
+  double theta_max_deg = 0;              ///< open stop
+};
+
+/// R-L-C vessel segment (sinus, artery): C dP/dt = Qin - Q, L dQ/dt = P - Pdown - R Q.
+struct RlcParameters {
+  double R_mmHg_s_per_ml = 0;
+  double C_ml_per_mmHg = 0;
+  double L_mmHg_s2_per_ml = 0;
+};
+
+/// R-C vessel segment (veins): C dP/dt = Qin - Q, Q = (P - Pdown) / R.
+struct RcParameters {
+  double R_mmHg_s_per_ml = 0;
+  double C_ml_per_mmHg = 0;
+};
+
+/// One circulation (systemic or pulmonary): sinus, artery, arterioles, capillaries, veins.
+struct CircuitParameters {
+  RlcParameters sinus;
+  RlcParameters artery;
+  double arterioles_R_mmHg_s_per_ml = 0;
+  double capillaries_R_mmHg_s_per_ml = 0;
+  RcParameters veins;
+};
+
+enum class ValveModel { dynamic, ideal };
+enum class SystoleScaling { sqrt_rr, linear_rr, fixed };
+enum class RhythmKind { af, nsr, fixed };
+enum class ContractilityModulation { none, mean_preserving, absolute };
+enum class ClosureDefinition { flow, angle };
+
+struct HeartParameters {
+  ChamberParameters la, lv, ra, rv;
+  double pressure_offset_mmHg = 0;  ///< p0 of P = p0 + E(V - V0); 0 (Scarsoglio) or 1 (KS)
+};
+
+struct ValveSetParameters {
+  ValveModel model = ValveModel::dynamic;
+  double sqrt_regularisation_dP_mmHg = 0;  ///< see model/valve.hpp
+  ValveParameters mitral, aortic, tricuspid, pulmonary;
+};
+
+/// Ventricular and atrial activation timing (SPEC section 2).
+struct ActivationParameters {
+  double T_vcp_at_1s_s = 0;  ///< ventricular contraction duration at RR = 1 s
+  double T_vrp_at_1s_s = 0;  ///< ventricular relaxation duration at RR = 1 s
+  SystoleScaling systole_scaling = SystoleScaling::sqrt_rr;
+  bool atria_active = false;           ///< false: passive atria (AF), E = E_passive
+  double atrial_onset_fraction = 0;    ///< atrial bump start, fraction of RR
+  double atrial_duration_fraction = 0; ///< atrial bump width, fraction of RR
+};
+
+/// Beat-to-beat RR process (SPEC sections 5-6).
+struct RhythmParameters {
+  RhythmKind kind = RhythmKind::af;
+  double hr_bpm = 0;                    ///< mean heart rate; mean RR = 60 / hr
+  double af_cv = 0;                     ///< AF coefficient of variation sigma/mu of RR
+  double af_gamma_slope_per_s2 = 0;     ///< gamma = slope * mu + intercept
+  double af_gamma_intercept_per_s = 0;
+  double nsr_cv = 0;                    ///< NSR Gaussian RR sigma/mu
+  double rr_min_s = 0;                  ///< draws below this are redrawn (refractory floor)
+};
+
+/// E_max(n) = a * RR_{n-1}/RR_{n-2} + b (SPEC section 5 (3)).
+struct ContractilityParameters {
+  ContractilityModulation modulation = ContractilityModulation::none;
+  double ratio_coefficient_mmHg_per_ml = 0;  ///< a = 0.59
+  double offset_mmHg_per_ml = 0;             ///< b = 0.91
+};
+
+/// Initial state. Flows start at 0, valves at theta_min, so these fix the blood volume.
+struct InitialConditions {
+  double V_la_ml = 0, V_lv_ml = 0, V_ra_ml = 0, V_rv_ml = 0;
+  double P_sas_mmHg = 0, P_sat_mmHg = 0, P_svn_mmHg = 0;
+  double P_pas_mmHg = 0, P_pat_mmHg = 0, P_pvn_mmHg = 0;
+};
+
+struct SolverParameters {
+  double rtol = 0;
+  double atol = 0;               ///< absolute tolerance, scaled per state (see solver)
+  double max_step_s = 0;         ///< 0: unlimited
+  std::int64_t max_steps_per_beat = 0;
+};
+
+struct SimulationParameters {
+  std::int64_t beats = 0;            ///< beats collected into statistics
+  std::int64_t transient_beats = 0;  ///< beats simulated and discarded first
+  std::uint64_t seed = 0;
+  ClosureDefinition closure = ClosureDefinition::flow;
+  double steady_state_tolerance = 0; ///< relative beat-to-beat change that counts as periodic
+};
+
+struct Parameters {
+  std::string preset;  ///< name of the preset this set started from
+  HeartParameters heart;
+  ValveSetParameters valves;
+  CircuitParameters systemic, pulmonary;
+  ActivationParameters activation;
+  RhythmParameters rhythm;
+  ContractilityParameters contractility;
+  InitialConditions initial;
+  SolverParameters solver;
+  SimulationParameters simulation;
+};
+
+const char* to_string(ValveModel);
+const char* to_string(SystoleScaling);
+const char* to_string(RhythmKind);
+const char* to_string(ContractilityModulation);
+const char* to_string(ClosureDefinition);
+
+}  // namespace afsim

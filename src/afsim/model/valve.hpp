@@ -1,0 +1,83 @@
+#pragma once
+// Heart valve (Korakianitis & Shi 2006), SPEC section 3. dP = P_upstream - P_downstream.
+//
+// Flow (algebraic, no valve inertance):
+//   Q [ml/s] = CQ AR(theta) sign(dP) sqrt(|dP|),  AR = (1 - cos theta)^2 / (1 - cos theta_max)^2
+// Leaflet motion, theta in rad, limited to [theta_min, theta_max] by hard stops:
+//   d2theta/dt2 = Kp dP cos(theta) - Kf dtheta/dt + Kb Q cos(theta) - Kv Q sin(2 theta) [Q > 0]
+// At a stop the leaflet sits still (theta = limit, omega = 0) for as long as the net force
+// pushes it against the stop; the solver handles the switch with root-finding events.
+// Ideal orifice alternative: Q = CQ sqrt(dP) for dP > 0, else 0 (no leaflet dynamics).
+// Note sign(Q) = sign(dP) in both models: flow reversal is a zero of dP.
+//
+// Numerical regularisation: sign(dP) sqrt(|dP|) has an infinite slope at dP = 0, which
+// makes the ODE non-Lipschitz where a valve's gradient reverses (BDF error tests then fail
+// down to h ~ 1e-9 s). Below |dP| = delta (valves.sqrt_regularisation_dP_mmHg) it is
+// replaced by the odd cubic sqrt(delta) (5u - u^3)/4, u = dP/delta, which matches the
+// value and slope at |dP| = delta. Flow changes only where |dP| < delta (1e-3 mmHg by
+// default); tests/model check that the indexes do not depend on delta.
+#include <cmath>
+#include <cstdint>
+#include <numbers>
+
+#include "afsim/model/parameters.hpp"
+
+namespace afsim {
+
+enum class LeafletState : std::uint8_t { free, at_min, at_max };
+
+struct Valve {
+  double CQ = 0, Kp = 0, Kf = 0, Kb = 0, Kv = 0;
+  double theta_min_rad = 0, theta_max_rad = 0;
+  double inv_ar_norm = 0;  ///< 1 / (1 - cos theta_max)^2
+  bool ideal = false;
+  double delta_mmHg = 0;       ///< regularisation half-width of sqrt near dP = 0
+  double sqrt_delta = 0;
+
+  static Valve from(const ValveParameters& p, ValveModel model, double delta_mmHg) {
+    constexpr double deg = std::numbers::pi / 180.0;
+    Valve v;
+    v.CQ = p.CQ_ml_per_s_per_sqrt_mmHg;
+    v.Kp = p.Kp_rad_per_s2_per_mmHg;
+    v.Kf = p.Kf_per_s;
+    v.Kb = p.Kb_rad_per_s_per_ml;
+    v.Kv = p.Kv_rad_per_s_per_ml;
+    v.theta_min_rad = p.theta_min_deg * deg;
+    v.theta_max_rad = p.theta_max_deg * deg;
+    const double n = 1.0 - std::cos(v.theta_max_rad);
+    v.inv_ar_norm = 1.0 / (n * n);
+    v.ideal = model == ValveModel::ideal;
+    v.delta_mmHg = delta_mmHg;
+    v.sqrt_delta = std::sqrt(delta_mmHg);
+    return v;
+  }
+
+  double area_ratio(double theta_rad) const {
+    const double c = 1.0 - std::cos(theta_rad);
+    return c * c * inv_ar_norm;
+  }
+
+  /// sign(dP) sqrt(|dP|), regularised for |dP| < delta.
+  double signed_sqrt(double dP_mmHg) const {
+    const double a = std::fabs(dP_mmHg);
+    if (a >= delta_mmHg) return dP_mmHg >= 0 ? std::sqrt(a) : -std::sqrt(a);
+    const double u = dP_mmHg / delta_mmHg;
+    return sqrt_delta * u * (5.0 - u * u) * 0.25;
+  }
+
+  double flow_ml_per_s(double theta_rad, double dP_mmHg) const {
+    if (ideal) return dP_mmHg > 0 ? CQ * signed_sqrt(dP_mmHg) : 0.0;
+    return CQ * area_ratio(theta_rad) * signed_sqrt(dP_mmHg);
+  }
+
+  /// Angular acceleration of a free leaflet [rad/s^2].
+  double acceleration(double theta_rad, double omega_rad_per_s, double dP_mmHg,
+                      double Q_ml_per_s) const {
+    const double c = std::cos(theta_rad);
+    double a = Kp * dP_mmHg * c - Kf * omega_rad_per_s + Kb * Q_ml_per_s * c;
+    if (Q_ml_per_s > 0) a -= Kv * Q_ml_per_s * std::sin(2.0 * theta_rad);
+    return a;
+  }
+};
+
+}  // namespace afsim

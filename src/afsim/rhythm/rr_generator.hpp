@@ -1,0 +1,94 @@
+#pragma once
+// Beat-to-beat RR-interval generators (SPEC sections 5-6). All intervals in s.
+//
+//   af    RR ~ EMG: RR = mu_G + sigma_G * N(0,1) + Exp(gamma), parameters from the rate law
+//         (emg_distribution.hpp) with mean mu = 60 / hr_bpm and cv = af_cv
+//   nsr   RR ~ N(mu, (nsr_cv * mu)^2), mu = 60 / hr_bpm
+//   fixed RR = 60 / hr_bpm every beat
+// Random draws below rr_min_s (refractory floor) are rejected and redrawn; the number of
+// rejections is counted. Draws are independent across beats (no autocorrelation).
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "afsim/model/parameters.hpp"
+#include "afsim/rhythm/emg_distribution.hpp"
+#include "afsim/rhythm/random_stream.hpp"
+
+namespace afsim {
+
+class RrGenerator {
+ public:
+  virtual ~RrGenerator() = default;
+  /// Next RR interval [s].
+  virtual double next_rr_s() = 0;
+  /// Mean RR of the underlying (untruncated) distribution [s].
+  virtual double mean_rr_s() const = 0;
+  virtual std::string description() const = 0;
+};
+
+/// A run of this many consecutive rejected draws throws std::runtime_error (rr_min_s far in
+/// the upper tail would otherwise loop practically forever).
+inline constexpr std::int64_t kMaxConsecutiveRrRedraws = 1'000'000;
+
+class EmgRrGenerator final : public RrGenerator {
+ public:
+  /// Throws std::invalid_argument if gamma <= 0, sigma_G < 0, or a value is not finite.
+  EmgRrGenerator(const EmgDistribution& distribution, RandomStream stream, double rr_min_s);
+  double next_rr_s() override;
+  double mean_rr_s() const override { return distribution_.mean_s; }
+  std::string description() const override;
+
+  const EmgDistribution& distribution() const { return distribution_; }
+  double rr_min_s() const { return rr_min_s_; }
+  /// Total number of draws rejected because they were below rr_min_s.
+  std::int64_t redraws() const { return redraws_; }
+
+ private:
+  EmgDistribution distribution_;
+  RandomStream stream_;
+  double rr_min_s_;
+  std::int64_t redraws_ = 0;
+};
+
+class GaussianRrGenerator final : public RrGenerator {
+ public:
+  /// Throws std::invalid_argument if mean_s <= 0, sd_s < 0, a value is not finite, or
+  /// sd_s == 0 with mean_s < rr_min_s (every draw would be rejected).
+  GaussianRrGenerator(double mean_s, double sd_s, RandomStream stream, double rr_min_s);
+  double next_rr_s() override;
+  double mean_rr_s() const override { return mean_s_; }
+  std::string description() const override;
+
+  double sd_s() const { return sd_s_; }
+  double rr_min_s() const { return rr_min_s_; }
+  std::int64_t redraws() const { return redraws_; }
+
+ private:
+  double mean_s_;
+  double sd_s_;
+  RandomStream stream_;
+  double rr_min_s_;
+  std::int64_t redraws_ = 0;
+};
+
+class FixedRrGenerator final : public RrGenerator {
+ public:
+  /// Throws std::invalid_argument unless rr_s is positive and finite.
+  explicit FixedRrGenerator(double rr_s);
+  double next_rr_s() override { return rr_s_; }
+  double mean_rr_s() const override { return rr_s_; }
+  std::string description() const override;
+
+ private:
+  double rr_s_;
+};
+
+/// af -> EmgRrGenerator(EmgDistribution::from_rate_law(60/hr, af_cv, slope, intercept)),
+/// nsr -> GaussianRrGenerator(60/hr, nsr_cv * 60/hr), fixed -> FixedRrGenerator(60/hr);
+/// random kinds use RandomStream(seed, stream_id) and rhythm.rr_min_s.
+/// Throws std::invalid_argument for hr_bpm <= 0 or an inadmissible parameter set.
+std::unique_ptr<RrGenerator> make_rr_generator(const RhythmParameters& rhythm, std::uint64_t seed,
+                                               std::uint64_t stream_id);
+
+}  // namespace afsim

@@ -1,0 +1,105 @@
+#include "afsim/simulation/run.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <vector>
+
+#include "afsim/rhythm/beat_schedule.hpp"
+#include "afsim/rhythm/rr_generator.hpp"
+
+namespace afsim {
+
+namespace {
+/// Max relative change of volumes, pressures and flows between two beat onsets.
+double relative_change(const State& a, const State& b) {
+  double m = 0;
+  for (std::size_t i = 0; i < state::theta_mi; ++i)
+    m = std::fmax(m, std::fabs(a[i] - b[i]) / (std::fabs(b[i]) + 1.0));
+  return m;
+}
+}  // namespace
+
+RunSummary run_simulation(const Parameters& p, const RunOptions& opt) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  BeatSchedule schedule(p, make_rr_generator(p.rhythm, p.simulation.seed, opt.stream_id));
+  HeartIntegrator integ(p);
+
+  RunSummary out;
+  out.transient_beats = p.simulation.transient_beats;
+  out.beats = p.simulation.beats;
+  out.volume_initial_ml = integ.circulation().total_volume_ml(integ.state().data());
+
+  const std::int64_t total = p.simulation.transient_beats + p.simulation.beats;
+  std::array<RunningStats, kIndexCount> per_beat;
+  std::array<TimeWeightedStats, kSignalCount> temporal;
+  RunningStats rr;
+  std::vector<BeatMeasurements> done;
+  std::int64_t started = 0, completed = 0;
+  State previous_onset = integ.state();
+  const double V0_lv = p.heart.lv.V0_ml;
+
+  while (completed < total) {
+    if (opt.cancel && opt.cancel->load(std::memory_order_relaxed)) throw Interrupted();
+    done.clear();
+    if (started < total) {
+      const Beat beat = schedule.next();
+      const bool tracing = opt.trace && started >= p.simulation.transient_beats &&
+                           started < p.simulation.transient_beats + opt.trace_beats;
+      integ.run_beat(beat, done, tracing ? opt.trace : nullptr, opt.trace_dt_s);
+      ++started;
+      const State& now = integ.state();
+      if (out.steady_state_beat < 0 &&
+          relative_change(now, previous_onset) < p.simulation.steady_state_tolerance)
+        out.steady_state_beat = started;
+      previous_onset = now;
+      out.volume_max_drift_ml =
+          std::fmax(out.volume_max_drift_ml,
+                    std::fabs(integ.circulation().total_volume_ml(now.data()) -
+                              out.volume_initial_ml));
+    } else {
+      integ.finish(done);
+    }
+    for (const BeatMeasurements& m : done) {
+      ++completed;
+      if (completed <= p.simulation.transient_beats) continue;
+      BeatRecord rec;
+      rec.beat = completed - p.simulation.transient_beats;
+      rec.onset_s = m.onset_s;
+      rec.rr_s = m.rr_s;
+      rec.hr_bpm = 60.0 / m.rr_s;
+      rec.values = compute_beat_indexes(m, V0_lv);
+      rr.add(m.rr_s);
+      bool complete = true;
+      for (std::size_t i = 0; i < kIndexCount; ++i) {
+        if (index_catalog()[i].kind != IndexKind::per_beat) continue;
+        if (std::isfinite(rec.values[i]))
+          per_beat[i].add(rec.values[i]);
+        else
+          complete = false;
+      }
+      if (!complete) ++out.incomplete_beats;
+      for (std::size_t s = 0; s < kSignalCount; ++s)
+        temporal[s].add_interval(m.rr_s, m.integral_x[s], m.integral_x2[s]);
+      if (opt.on_beat) opt.on_beat(rec);
+      if (opt.on_progress) opt.on_progress(rec.beat, p.simulation.beats);
+    }
+  }
+
+  for (std::size_t i = 0; i < kIndexCount; ++i) {
+    if (index_catalog()[i].kind == IndexKind::per_beat)
+      out.indexes[i] = {per_beat[i].mean(), per_beat[i].sd(), per_beat[i].count()};
+  }
+  for (std::size_t s = 0; s < kSignalCount; ++s)
+    out.indexes[static_cast<std::size_t>(kSignalIndex[s])] = {temporal[s].mean(), temporal[s].sd(),
+                                                              0};
+  out.collected_time_s = temporal[0].duration_s();
+  out.rr_mean_s = rr.mean();
+  out.rr_sd_s = rr.sd();
+  out.volume_final_ml = integ.circulation().total_volume_ml(integ.state().data());
+  out.solver = integ.statistics();
+  out.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return out;
+}
+
+}  // namespace afsim

@@ -1,0 +1,62 @@
+#pragma once
+// One simulation run: transient beats (discarded), then `beats` collected beats, with
+// streaming statistics of all 29 indexes. Nothing but the current state is kept in memory.
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <stdexcept>
+
+#include "afsim/analysis/beat_indexes.hpp"
+#include "afsim/analysis/running_stats.hpp"
+#include "afsim/model/parameters.hpp"
+#include "afsim/solver/heart_integrator.hpp"
+
+namespace afsim {
+
+/// Raised when a run is cancelled (SIGINT/SIGTERM) between two beats.
+class Interrupted : public std::runtime_error {
+ public:
+  Interrupted() : std::runtime_error("interrupted") {}
+};
+
+struct BeatRecord {
+  std::int64_t beat = 0;  ///< 1-based among collected beats
+  double onset_s = 0;
+  double rr_s = 0;
+  double hr_bpm = 0;
+  BeatIndexes values{};
+};
+
+struct RunOptions {
+  std::uint64_t stream_id = 0;       ///< independent random stream (e.g. one per heart rate)
+  TraceSink* trace = nullptr;        ///< receives samples of the first trace_beats collected beats
+  std::int64_t trace_beats = 0;
+  double trace_dt_s = 1e-3;
+  std::function<void(const BeatRecord&)> on_beat;               ///< every collected beat
+  std::function<void(std::int64_t done, std::int64_t total)> on_progress;
+  const std::atomic<bool>* cancel = nullptr;
+};
+
+struct IndexStatistic {
+  double mean = 0;
+  double sd = 0;
+  std::int64_t count = 0;  ///< beats (per_beat) or 0 (temporal)
+};
+
+struct RunSummary {
+  std::array<IndexStatistic, kIndexCount> indexes{};
+  std::int64_t beats = 0;
+  std::int64_t transient_beats = 0;
+  std::int64_t incomplete_beats = 0;  ///< collected beats lacking an end-systole or end-diastole
+  std::int64_t steady_state_beat = -1;  ///< first beat whose onset state changed < tolerance
+  double rr_mean_s = 0, rr_sd_s = 0;
+  double collected_time_s = 0;
+  double volume_initial_ml = 0, volume_final_ml = 0, volume_max_drift_ml = 0;
+  SolverStatistics solver;
+  double wall_seconds = 0;
+};
+
+RunSummary run_simulation(const Parameters& p, const RunOptions& options = {});
+
+}  // namespace afsim
