@@ -12,6 +12,15 @@
 #include "afsim/io/config_loader.hpp"
 #include "afsim/io/run_output.hpp"
 #include "afsim/simulation/run.hpp"
+#include "afsim/study/fidelity.hpp"
+#include "afsim/study/rate_study.hpp"
+#include "afsim/version.hpp"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <mutex>
+#include <thread>
 
 int afsim_command_exit_code = 0;
 
@@ -35,7 +44,7 @@ struct ModelOptions {
   std::optional<std::int64_t> transient;
   std::optional<std::uint64_t> seed;
 
-  void add_to(CLI::App* cmd) {
+  void add_to(CLI::App* cmd, bool with_hr = true) {
     auto* p = cmd->add_option("--preset", preset, "Start from a shipped preset")
                   ->check(CLI::IsMember(preset_names()));
     cmd->add_option("--config", config,
@@ -46,8 +55,9 @@ struct ModelOptions {
                     "Override one key, e.g. --set heart.lv.E_active_mmHg_per_ml=2.5 (repeatable)");
     cmd->add_option("--rhythm", rhythm, "af (EMG RR), nsr (Gaussian RR) or fixed (RR = 60/HR)")
         ->check(CLI::IsMember({"af", "nsr", "fixed"}));
-    cmd->add_option("--hr", hr_bpm, "Mean heart rate [bpm] (AF with cv 0.24: 49.4-160.8)")
-        ->check(CLI::Range(20.0, 250.0));
+    if (with_hr)
+      cmd->add_option("--hr", hr_bpm, "Mean heart rate [bpm] (AF with cv 0.24: 49.4-160.8)")
+          ->check(CLI::Range(20.0, 250.0));
     cmd->add_option("--beats", beats, "Beats collected into statistics")
         ->check(CLI::Range(std::int64_t{1}, std::int64_t{100000000}));
     cmd->add_option("--transient", transient, "Beats simulated and discarded first")
@@ -159,7 +169,178 @@ struct RunCommand {
   }
 };
 
+/// One-line progress on stderr (beats per heart rate, elapsed, ETA), only on a terminal.
+class StudyProgressDisplay {
+ public:
+  StudyProgressDisplay(std::vector<double> hrs, std::int64_t beats, bool enabled)
+      : hrs_(std::move(hrs)), done_(hrs_.size(), 0), beats_(beats), enabled_(enabled),
+        t0_(std::chrono::steady_clock::now()) {}
+  void update(std::size_t i, std::int64_t done) {
+    if (!enabled_) return;
+    std::lock_guard lock(m_);
+    done_[i] = done;
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_ < std::chrono::milliseconds(250) && done != beats_) return;
+    last_ = now;
+    std::int64_t total_done = 0;
+    std::ostringstream os;
+    os << "\r[afsim study]";
+    for (std::size_t k = 0; k < hrs_.size(); ++k) {
+      os << ' ' << hrs_[k] << ":" << (done_[k] * 100 / beats_) << '%';
+      total_done += done_[k];
+    }
+    const double elapsed = std::chrono::duration<double>(now - t0_).count();
+    const double frac = static_cast<double>(total_done) /
+                        static_cast<double>(beats_ * static_cast<std::int64_t>(hrs_.size()));
+    os << std::fixed << std::setprecision(0) << "  elapsed " << elapsed << " s";
+    if (frac > 0.01) os << "  ETA " << elapsed * (1 - frac) / frac << " s";
+    os << "   ";
+    std::cerr << os.str() << std::flush;
+  }
+  void finish() {
+    if (enabled_) std::cerr << '\n';
+  }
+
+ private:
+  std::vector<double> hrs_;
+  std::vector<std::int64_t> done_;
+  std::int64_t beats_;
+  bool enabled_;
+  std::chrono::steady_clock::time_point t0_, last_{};
+  std::mutex m_;
+};
+
+struct StudyCommand {
+  ModelOptions model;
+  std::vector<double> hrs{50, 70, 90, 110, 130};
+  int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  std::string out = "results";
+  std::int64_t trace_beats = 10;
+  bool quiet = false;
+  bool no_figures = false;
+
+  int execute() {
+    // The study is AF unless the user asks otherwise.
+    if (!model.rhythm && !model.config) model.rhythm = "af";
+    const Parameters base = model.resolve();
+    const std::filesystem::path dir(out);
+    const bool created = prepare_output_directory(dir);
+    try {
+      StudyRequest req;
+      req.base = base;
+      req.hr_bpm = hrs;
+      req.threads = threads;
+      req.out = dir;
+      req.trace_beats = trace_beats;
+      req.cancel = &cancel_flag();
+      StudyProgressDisplay display(hrs, base.simulation.beats, !quiet && ::isatty(2));
+      const StudyResult r = run_rate_study(
+          req, [&](std::size_t i, std::int64_t done, std::int64_t) { display.update(i, done); });
+      display.finish();
+      write_outputs(dir, base, r);
+      if (!quiet) {
+        const FidelityReport f = compare_with_reference(r.table, reference_table1());
+        std::cout << "afsim study: " << hrs.size() << " heart rates x " << base.simulation.beats
+                  << " beats in " << std::fixed << std::setprecision(1) << r.wall_seconds
+                  << " s (" << threads << " threads) -> " << dir.string() << "\n"
+                  << "fidelity vs Anselmino et al. 2015: " << f.summary_line() << '\n';
+      }
+    } catch (...) {
+      std::error_code ec;
+      for (double hr : hrs) {
+        const auto sub = dir / heart_rate_dir_name(hr);
+        if (std::filesystem::is_directory(sub, ec) && std::filesystem::is_empty(sub, ec))
+          std::filesystem::remove(sub, ec);
+      }
+      if (created && std::filesystem::is_empty(dir, ec)) std::filesystem::remove(dir, ec);
+      throw;
+    }
+    return kOk;
+  }
+
+  void write_outputs(const std::filesystem::path& dir, const Parameters& base,
+                     const StudyResult& r) const {
+    std::ostringstream prov;
+    prov << "afsim " << kVersion << " study: preset=" << base.preset
+         << " rhythm=" << to_string(base.rhythm.kind) << " beats=" << base.simulation.beats
+         << " transient=" << base.simulation.transient_beats << " seed=" << base.simulation.seed;
+    const std::vector<std::string> comments = {
+        prov.str(), "mean and SD per heart rate; temporal indexes over time, per-beat over beats",
+        "max_var_pct = maximum % variation of the mean vs the first heart rate (SPEC 7.1)",
+        "parameters: summary.json"};
+    const FidelityReport f = compare_with_reference(r.table, reference_table1());
+    nlohmann::json j;
+    j["version"] = kVersion;
+    j["preset"] = base.preset;
+    j["seed"] = base.simulation.seed;
+    j["beats"] = base.simulation.beats;
+    j["transient_beats"] = base.simulation.transient_beats;
+    j["heart_rates_bpm"] = hrs;
+    j["threads"] = threads;
+    j["wall_seconds"] = r.wall_seconds;
+    j["fidelity"] = {{"summary", f.summary_line()},
+                     {"means_ok", f.means_ok},
+                     {"means_total", f.means_total},
+                     {"sds_ok", f.sds_ok},
+                     {"sds_total", f.sds_total},
+                     {"trends_ok", f.trends_ok},
+                     {"trends_total", f.trends_total},
+                     {"bold_ok", f.bold_ok},
+                     {"bold_total", f.bold_total}};
+    nlohmann::json table = nlohmann::json::object();
+    for (const auto& row : r.table.rows) {
+      nlohmann::json e;
+      e["unit"] = row.unit;
+      e["mean"] = row.mean;
+      e["sd"] = row.sd;
+      e["max_var_pct"] = row.max_var_pct;
+      e["bold"] = is_bold(row.max_var_pct);
+      table[row.key] = e;
+    }
+    j["table1"] = table;
+    nlohmann::json runs = nlohmann::json::array();
+    for (const auto& run : r.runs) {
+      nlohmann::json e = summary_to_json(run.summary, run.params);
+      e.erase("parameters");
+      e["directory"] = heart_rate_dir_name(run.hr_bpm);
+      runs.push_back(e);
+    }
+    j["runs"] = runs;
+    j["parameters"] = parameters_to_json(base);
+
+    // Everything is prepared in memory and renamed into place together at the end.
+    AtomicFile t_csv(dir / "table1.csv"), t_md(dir / "table1.md"), f_csv(dir / "fidelity.csv"),
+        f_md(dir / "fidelity.md"), summary(dir / "summary.json");
+    t_csv.stream() << format_table1_csv(r.table, comments);
+    t_md.stream() << format_table1_md(r.table, {prov.str()});
+    f_csv.stream() << format_fidelity_csv(f, {prov.str()});
+    f_md.stream() << format_fidelity_md(f, {prov.str()});
+    summary.stream() << j.dump(2) << '\n';
+    for (AtomicFile* a : {&t_csv, &t_md, &f_csv, &f_md, &summary}) a->commit();
+  }
+};
+
 }  // namespace
+
+void add_study_command(CLI::App& app) {
+  auto st = std::make_shared<StudyCommand>();
+  CLI::App* cmd = app.add_subcommand(
+      "study",
+      "Reproduce the rate-control study of Anselmino et al. 2015: AF at several heart rates, "
+      "Table 1, fidelity against the paper, figures");
+  st->model.add_to(cmd, false);
+  cmd->add_option("--hr", st->hrs, "Mean heart rates [bpm], comma-separated")
+      ->delimiter(',')
+      ->check(CLI::Range(20.0, 250.0))
+      ->capture_default_str();
+  cmd->add_option("--threads", st->threads, "Heart rates run in parallel (default: all cores)")
+      ->check(CLI::Range(1, 256));
+  cmd->add_option("--out", st->out, "Output directory")->capture_default_str();
+  cmd->add_option("--trace-beats", st->trace_beats, "trace.csv beats per heart rate")
+      ->check(CLI::Range(std::int64_t{0}, std::int64_t{10000}));
+  cmd->add_flag("--quiet", st->quiet, "No progress display and no summary");
+  cmd->callback([st] { afsim_command_exit_code = guarded([&] { return st->execute(); }); });
+}
 
 void add_run_command(CLI::App& app) {
   auto cmd_state = std::make_shared<RunCommand>();

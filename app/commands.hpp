@@ -13,6 +13,7 @@ enum ExitCode : int { kOk = 0, kSimulationFailure = 1, kInputError = 2, kInterru
 std::atomic<bool>& cancel_flag();
 
 void add_run_command(CLI::App& app);
+void add_study_command(CLI::App& app);
 void add_params_command(CLI::App& app);
 void add_presets_command(CLI::App& app);
 

@@ -50,6 +50,8 @@ inline constexpr ChoiceTable<ContractilityModulation, 3> kModulations = {{
     {"absolute", ContractilityModulation::absolute}}};
 inline constexpr ChoiceTable<ClosureDefinition, 2> kClosures = {{{"flow", ClosureDefinition::flow},
                                                              {"angle", ClosureDefinition::angle}}};
+inline constexpr ChoiceTable<EndDiastolePairing, 2> kEndDiastolePairings = {
+    {{"following", EndDiastolePairing::following}, {"preceding", EndDiastolePairing::preceding}}};
 
 template <class P, class V>
 void visit_parameters(P& p, V&& v) {
@@ -152,6 +154,7 @@ void visit_parameters(P& p, V&& v) {
             Range::closed(0, 1e6));
   v.seed("simulation", "seed", p.simulation.seed);
   v.choice("simulation", "closure", p.simulation.closure, kClosures);
+  v.choice("simulation", "end_diastole", p.simulation.end_diastole, kEndDiastolePairings);
   v.number("simulation", "steady_state_tolerance", p.simulation.steady_state_tolerance, "1",
            Range{0, 1, true, false});
 }

@@ -55,6 +55,7 @@ enum class SystoleScaling { sqrt_rr, linear_rr, fixed };
 enum class RhythmKind { af, nsr, fixed };
 enum class ContractilityModulation { none, mean_preserving, absolute };
 enum class ClosureDefinition { flow, angle };
+enum class EndDiastolePairing { following, preceding };
 
 struct HeartParameters {
   ChamberParameters la, lv, ra, rv;
@@ -113,7 +114,8 @@ struct SimulationParameters {
   std::int64_t beats = 0;            ///< beats collected into statistics
   std::int64_t transient_beats = 0;  ///< beats simulated and discarded first
   std::uint64_t seed = 0;
-  ClosureDefinition closure = ClosureDefinition::flow;
+  ClosureDefinition closure = ClosureDefinition::angle;
+  EndDiastolePairing end_diastole = EndDiastolePairing::following;
   double steady_state_tolerance = 0; ///< relative beat-to-beat change that counts as periodic
 };
 
@@ -135,5 +137,6 @@ const char* to_string(SystoleScaling);
 const char* to_string(RhythmKind);
 const char* to_string(ContractilityModulation);
 const char* to_string(ClosureDefinition);
+const char* to_string(EndDiastolePairing);
 
 }  // namespace afsim

@@ -11,6 +11,8 @@ namespace afsim {
 
 namespace {
 /// Max relative change of volumes, pressures and flows between two beat onsets.
+constexpr std::int64_t kExtraBeats = 2;
+
 double relative_change(const State& a, const State& b) {
   double m = 0;
   for (std::size_t i = 0; i < state::theta_mi; ++i)
@@ -41,7 +43,9 @@ RunSummary run_simulation(const Parameters& p, const RunOptions& opt) {
   while (completed < total) {
     if (opt.cancel && opt.cancel->load(std::memory_order_relaxed)) throw Interrupted();
     done.clear();
-    if (started < total) {
+    // A beat is complete once the next ejection began, so the last collected beat may need
+    // one or two more beats to be simulated (not collected).
+    if (started < total + kExtraBeats) {
       const Beat beat = schedule.next();
       const bool tracing = opt.trace && started >= p.simulation.transient_beats &&
                            started < p.simulation.transient_beats + opt.trace_beats;

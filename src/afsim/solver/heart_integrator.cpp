@@ -301,12 +301,18 @@ void HeartIntegrator::handle_roots() {
 
   const int ao = r[kRootAorticDp];
   if (ao > 0 && ejecting_ != Ejecting::current) {
-    if (ejecting_ == Ejecting::pending) {
-      pending_done_ = true;
+    // The last mitral closure before this ejection ends the previous beat's filling.
+    if (params_.simulation.end_diastole == EndDiastolePairing::following) {
+      if (ejecting_ == Ejecting::pending) {
+        pending_.end_diastole = last_mitral_closure_;
+        pending_.has_end_diastole = has_mitral_closure_;
+      }
+    } else {
+      current_.end_diastole = last_mitral_closure_;
+      current_.has_end_diastole = has_mitral_closure_;
     }
+    if (ejecting_ == Ejecting::pending) pending_done_ = true;
     ejecting_ = Ejecting::current;
-    current_.end_diastole = last_mitral_closure_;
-    current_.has_end_diastole = has_mitral_closure_;
   } else if (ao < 0 && !by_angle) {
     if (ejecting_ == Ejecting::current) {
       current_.end_systole = snapshot(d);

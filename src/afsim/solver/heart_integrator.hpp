@@ -17,9 +17,15 @@
 //
 // End-systole = aortic closure, end-diastole = mitral closure (SPEC 7.1). "flow": the last
 // zero crossing of the forward flow (dP) of the closure; "angle": theta reaches theta_min.
-// End-diastole of beat n is the last mitral closure before beat n's aortic opening; its
-// end-systole is the last aortic closure before the next opening, which may fall after the
-// next onset when RR is very short, so a beat is reported once its ejection is over.
+// End-systole of beat n is the last aortic closure before the next aortic opening (it may
+// fall after the next onset when RR is very short). End-diastole pairs with it in one of
+// two ways (simulation.end_diastole):
+//   following: the mitral closure that ends the filling of beat n, i.e. the last one before
+//              the next aortic opening (SV_n = volume filled during RR_n; Anselmino 2015's
+//              pairing, see docs/model-choices.md);
+//   preceding: the last mitral closure before beat n's own aortic opening (the filling of
+//              RR_{n-1} that beat n ejects).
+// Either way a beat is reported once the next ejection has begun.
 #include <array>
 #include <memory>
 #include <stdexcept>

@@ -1,0 +1,135 @@
+#include "afsim/io/table1_csv.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "afsim/io/embedded_data.hpp"
+
+namespace afsim {
+
+namespace {
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cell;
+  std::istringstream is(line);
+  while (std::getline(is, cell, ',')) out.push_back(cell);
+  if (!line.empty() && line.back() == ',') out.emplace_back();
+  return out;
+}
+
+double to_number(const std::string& s, const std::string& where) {
+  double v = 0;
+  const char* b = s.data();
+  const char* e = s.data() + s.size();
+  while (b < e && *b == ' ') ++b;
+  const auto [p, ec] = std::from_chars(b, e, v);
+  if (ec != std::errc() || p != e) throw std::runtime_error(where + ": '" + s + "' is not a number");
+  return v;
+}
+
+std::string format_number(double v) {
+  if (!std::isfinite(v)) return "nan";
+  std::ostringstream os;
+  os.precision(6);
+  os << v;
+  return os.str();
+}
+}  // namespace
+
+const Table1Row* Table1::find(std::string_view key) const {
+  for (const auto& r : rows)
+    if (r.key == key) return &r;
+  return nullptr;
+}
+
+int Table1::column_of(double hr_bpm) const {
+  for (std::size_t i = 0; i < heart_rates_bpm.size(); ++i)
+    if (std::fabs(heart_rates_bpm[i] - hr_bpm) < 1e-9) return static_cast<int>(i);
+  return -1;
+}
+
+Table1 parse_table1_csv(std::string_view text, const std::string& source) {
+  Table1 t;
+  std::istringstream in{std::string(text)};
+  std::string line;
+  int line_no = 0;
+  bool header = false;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty() || line[0] == '#') continue;
+    const std::string where = source + ":" + std::to_string(line_no);
+    const auto cells = split(line);
+    if (!header) {
+      if (cells.size() < 5 || cells[0] != "key" || cells[1] != "unit" || cells.back() != "max_var_pct" ||
+          (cells.size() - 3) % 2 != 0)
+        throw std::runtime_error(where + ": expected header key,unit,mean_<hr>,sd_<hr>,...,max_var_pct");
+      for (std::size_t c = 2; c + 1 < cells.size(); c += 2) {
+        if (cells[c].rfind("mean_", 0) != 0 || cells[c + 1].rfind("sd_", 0) != 0 ||
+            cells[c].substr(5) != cells[c + 1].substr(3))
+          throw std::runtime_error(where + ": column pair '" + cells[c] + "," + cells[c + 1] +
+                                   "' is not mean_<hr>,sd_<hr>");
+        t.heart_rates_bpm.push_back(to_number(cells[c].substr(5), where));
+      }
+      header = true;
+      continue;
+    }
+    const std::size_t expected = 3 + 2 * t.heart_rates_bpm.size();
+    if (cells.size() != expected)
+      throw std::runtime_error(where + ": expected " + std::to_string(expected) + " columns, got " +
+                               std::to_string(cells.size()));
+    Table1Row r;
+    r.key = cells[0];
+    r.unit = cells[1];
+    for (std::size_t i = 0; i < t.heart_rates_bpm.size(); ++i) {
+      r.mean.push_back(to_number(cells[2 + 2 * i], where));
+      r.sd.push_back(to_number(cells[3 + 2 * i], where));
+    }
+    r.max_var_pct = to_number(cells.back(), where);
+    t.rows.push_back(std::move(r));
+  }
+  if (!header) throw std::runtime_error(source + ": no header line");
+  return t;
+}
+
+std::string format_table1_csv(const Table1& t, const std::vector<std::string>& comments) {
+  std::ostringstream os;
+  for (const auto& c : comments) os << "# " << c << '\n';
+  os << "key,unit";
+  for (double hr : t.heart_rates_bpm) {
+    const std::string h = format_number(hr);
+    os << ",mean_" << h << ",sd_" << h;
+  }
+  os << ",max_var_pct\n";
+  for (const auto& r : t.rows) {
+    os << r.key << ',' << r.unit;
+    for (std::size_t i = 0; i < r.mean.size(); ++i)
+      os << ',' << format_number(r.mean[i]) << ',' << format_number(r.sd[i]);
+    std::ostringstream mv;
+    mv.setf(std::ios::fixed);
+    mv.precision(1);
+    mv << r.max_var_pct;
+    os << ',' << mv.str() << '\n';
+  }
+  return os.str();
+}
+
+double max_variation_pct(const std::vector<double>& means) {
+  double best = 0;
+  if (means.empty() || means[0] == 0) return std::nan("");
+  for (std::size_t i = 1; i < means.size(); ++i) {
+    const double v = (means[i] - means[0]) / means[0] * 100.0;
+    if (std::fabs(v) > std::fabs(best)) best = v;
+  }
+  return best;
+}
+
+const Table1& reference_table1() {
+  static const Table1 t =
+      parse_table1_csv(embedded::reference_table1_csv(), "data/reference/anselmino2015_table1.csv");
+  return t;
+}
+
+}  // namespace afsim

@@ -1,0 +1,59 @@
+#pragma once
+// The rate-control study of Anselmino et al. 2015: one AF run per heart rate (default
+// 50, 70, 90, 110, 130 bpm, 5000 beats each after the transient), run in parallel, then
+// Table 1 (mean +- SD of the 29 indexes, max % variation vs the first heart rate).
+//
+// Reproducibility: the RR stream of heart rate h is stream_id = round(1000 h) of the seed,
+// so results do not depend on the thread count, the order of the list, or which other
+// heart rates are in it.
+#include <atomic>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "afsim/io/table1_csv.hpp"
+#include "afsim/model/parameters.hpp"
+#include "afsim/simulation/run.hpp"
+
+namespace afsim {
+
+struct StudyRequest {
+  Parameters base;                  ///< everything but the heart rate
+  std::vector<double> hr_bpm;
+  int threads = 1;
+  std::filesystem::path out;        ///< output directory (per-HR files go to hr_<hr>/)
+  std::int64_t trace_beats = 10;    ///< trace.csv beats per heart rate (figures 2b, 3b)
+  const std::atomic<bool>* cancel = nullptr;
+};
+
+struct HeartRateResult {
+  double hr_bpm = 0;
+  Parameters params;
+  RunSummary summary;
+};
+
+struct StudyResult {
+  std::vector<HeartRateResult> runs;  ///< in the order of the request
+  Table1 table;
+  double wall_seconds = 0;
+};
+
+/// Progress of heart rate i: beats collected so far out of total.
+using StudyProgress = std::function<void(std::size_t i, std::int64_t done, std::int64_t total)>;
+
+/// Name of the per-heart-rate sub-directory ("hr_50", "hr_72.5").
+std::string heart_rate_dir_name(double hr_bpm);
+/// Random stream of a heart rate (see above).
+std::uint64_t heart_rate_stream_id(double hr_bpm);
+
+/// Runs every heart rate and writes the per-HR outputs (hr_<hr>/beats.csv, summary.json,
+/// trace.csv) atomically. Throws (naming the heart rate) if any run fails; nothing of a
+/// failed study is committed.
+StudyResult run_rate_study(const StudyRequest& request, const StudyProgress& progress = {});
+
+/// Table 1 from the runs (keys and units of the reference table, index catalog order).
+Table1 make_table1(const std::vector<HeartRateResult>& runs);
+
+}  // namespace afsim
