@@ -57,12 +57,15 @@ struct ModelOptions {
         ->check(CLI::IsMember({"af", "nsr", "fixed"}));
     if (with_hr)
       cmd->add_option("--hr", hr_bpm, "Mean heart rate [bpm] (AF with cv 0.24: 49.4-160.8)")
+          ->check(CLI::Number)
           ->check(CLI::Range(20.0, 250.0));
     cmd->add_option("--beats", beats, "Beats collected into statistics")
+        ->check(CLI::Number)
         ->check(CLI::Range(std::int64_t{1}, std::int64_t{100000000}));
     cmd->add_option("--transient", transient, "Beats simulated and discarded first")
+        ->check(CLI::Number)
         ->check(CLI::Range(std::int64_t{0}, std::int64_t{1000000}));
-    cmd->add_option("--seed", seed, "Seed of the random RR stream");
+    cmd->add_option("--seed", seed, "Seed of the random RR stream")->check(CLI::NonNegativeNumber);
   }
 
   Parameters resolve() const {
@@ -139,7 +142,7 @@ struct RunCommand {
   int execute() {
     const Parameters p = model.resolve();
     const std::filesystem::path dir(out);
-    const bool created = prepare_output_directory(dir);
+    const auto created = prepare_output_directory(dir);
     try {
       BeatsCsvWriter beats(dir / "beats.csv", p);
       std::unique_ptr<TraceCsvWriter> trace;
@@ -161,8 +164,7 @@ struct RunCommand {
         std::cerr << "afsim: warning: " << s.incomplete_beats
                   << " beats had no detected end-systole or end-diastole (see beats.csv)\n";
     } catch (...) {
-      std::error_code ec;
-      if (created && std::filesystem::is_empty(dir, ec)) std::filesystem::remove(dir, ec);
+      remove_empty_directories(created);
       throw;
     }
     return kOk;
@@ -224,7 +226,7 @@ struct StudyCommand {
     if (!model.rhythm && !model.config) model.rhythm = "af";
     const Parameters base = model.resolve();
     const std::filesystem::path dir(out);
-    const bool created = prepare_output_directory(dir);
+    const auto created = prepare_output_directory(dir);
     try {
       StudyRequest req;
       req.base = base;
@@ -252,7 +254,7 @@ struct StudyCommand {
         if (std::filesystem::is_directory(sub, ec) && std::filesystem::is_empty(sub, ec))
           std::filesystem::remove(sub, ec);
       }
-      if (created && std::filesystem::is_empty(dir, ec)) std::filesystem::remove(dir, ec);
+      remove_empty_directories(created);
       throw;
     }
     return kOk;

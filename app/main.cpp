@@ -17,7 +17,7 @@ int main(int argc, char** argv) {
       "afsim: lumped-parameter simulator of the human circulation in atrial fibrillation and "
       "sinus rhythm (reimplementation of Anselmino et al. 2015, PLoS ONE 10(3): e0119868)"};
   app.set_version_flag("--version", std::string("afsim ") + afsim::kVersion);
-  app.require_subcommand(1);
+  app.require_subcommand(0, 1);
   app.footer(
       "Exit codes: 0 ok, 1 simulation failure, 2 usage or input error, 130 interrupted.\n"
       "Run 'afsim <command> --help' for the options of a command.");
@@ -37,6 +37,11 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);
     std::cerr << "afsim: error: " << e.what() << " (see afsim --help)\n";
+    return afsim::app::kInputError;
+  }
+  if (app.get_subcommands().empty()) {
+    std::cerr << "afsim: error: a command is required: run, study, params or presets (see afsim "
+                 "--help)\n";
     return afsim::app::kInputError;
   }
   // Sub-command callbacks store their exit code here (see commands.cpp).

@@ -60,21 +60,41 @@ void write_file_atomically(const std::filesystem::path& target, const std::strin
   f.commit();
 }
 
-bool prepare_output_directory(const std::filesystem::path& dir) {
+std::vector<std::filesystem::path> prepare_output_directory(const std::filesystem::path& dir) {
+  if (dir.empty()) throw OutputError("output directory: empty path");
   std::error_code ec;
   const bool existed = std::filesystem::exists(dir, ec);
   if (existed && !std::filesystem::is_directory(dir, ec))
     throw OutputError(dir.string() + ": output path exists and is not a directory");
-  if (!existed && !std::filesystem::create_directories(dir, ec))
-    throw OutputError(dir.string() + ": cannot create output directory: " + ec.message());
+  std::vector<std::filesystem::path> created;
+  if (!existed) {
+    for (auto p = std::filesystem::absolute(dir, ec); !p.empty() && !std::filesystem::exists(p, ec);
+         p = p.parent_path())
+      created.push_back(p);
+    if (!std::filesystem::create_directories(dir, ec)) {
+      remove_empty_directories(created);
+      throw OutputError(dir.string() + ": cannot create output directory: " + ec.message());
+    }
+  }
   // Probe with a real file: access(2) says yes to root even where writes fail.
   const auto probe = dir / (".afsim-probe-" + std::to_string(::getpid()));
   {
     std::ofstream f(probe);
-    if (!f) throw OutputError(dir.string() + ": output directory is not writable");
+    if (!f) {
+      remove_empty_directories(created);
+      throw OutputError(dir.string() + ": output directory is not writable");
+    }
   }
   std::filesystem::remove(probe, ec);
-  return !existed;
+  return created;
+}
+
+void remove_empty_directories(const std::vector<std::filesystem::path>& dirs) noexcept {
+  for (const auto& d : dirs) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(d, ec) && std::filesystem::is_empty(d, ec))
+      std::filesystem::remove(d, ec);
+  }
 }
 
 void remove_registered_temporaries() noexcept {

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 namespace afsim {
 
@@ -37,8 +38,11 @@ class AtomicFile {
 void write_file_atomically(const std::filesystem::path& target, const std::string& content);
 
 /// Creates `dir` (and parents) and checks it is writable; throws OutputError naming it.
-/// Returns true if the directory was created by this call.
-bool prepare_output_directory(const std::filesystem::path& dir);
+/// Returns the directories this call created, deepest first (empty if `dir` existed).
+std::vector<std::filesystem::path> prepare_output_directory(const std::filesystem::path& dir);
+
+/// Removes the given directories, deepest first, as long as they are empty.
+void remove_empty_directories(const std::vector<std::filesystem::path>& dirs) noexcept;
 
 /// Removes every temporary file still registered (used by the signal handler's caller).
 void remove_registered_temporaries() noexcept;

@@ -291,6 +291,9 @@ struct TomlWriter {
 };
 
 std::string read_file(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw ConfigError(path.string() + ": cannot read config file (not a regular file)");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError(path.string() + ": cannot read config file");
   std::ostringstream ss;
@@ -360,7 +363,12 @@ Parameters load_parameters(const ConfigRequest& req) {
     p.preset = std::get<std::string>(it->second.v);
   else
     p.preset = base.value_or(file_name);
-  validate_parameters(p);
+  try {
+    validate_parameters(p);
+  } catch (const ConfigError& e) {
+    if (!req.file) throw;
+    throw ConfigError(file_name + ": " + e.what());
+  }
   return p;
 }
 

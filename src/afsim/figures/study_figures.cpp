@@ -1,0 +1,826 @@
+// Figures 1-4 of Anselmino et al. 2015 (see study_figures.hpp). Each figure is a job: its
+// data file(s) and gnuplot script are written into <study>/.figures.tmp-<pid>, all scripts
+// run at once, and the directory is renamed to <study>/figures only if every one rendered.
+#include "afsim/figures/study_figures.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <system_error>
+#include <utility>
+#include <vector>
+
+#include "afsim/figures/gnuplot_runner.hpp"
+#include "afsim/rhythm/emg_distribution.hpp"
+#include "afsim/study/rate_study.hpp"
+
+namespace afsim {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kRrBinS = 0.010;         // Fig 1 histogram bin width [s]
+constexpr double kSeriesWindowS = 5.0;    // Figs 2b/3b: first seconds of the trace
+constexpr double kPaperOffsetBpm = 1.5;   // paper markers drawn this far right of the HR
+constexpr auto kGnuplotTimeout = std::chrono::milliseconds(180'000);
+
+// Colours: one per heart rate (index in the study's list, the same in every figure; Okabe-Ito
+// palette, distinguishable with the common colour-vision deficiencies), and afsim vs paper.
+constexpr std::array<const char*, 8> kHrColours = {"#0072B2", "#009E73", "#E69F00", "#CC79A7",
+                                                   "#D55E00", "#56B4E9", "#000000", "#999933"};
+constexpr const char* kAfsimColour = "#0072B2";
+constexpr const char* kPaperColour = "#D55E00";
+
+const char* hr_colour(std::size_t i) { return kHrColours[i % kHrColours.size()]; }
+
+// ---------------------------------------------------------------------------------------
+// Text helpers
+
+std::string num(double v) {
+  if (!std::isfinite(v)) return "NaN";
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.9g", v);
+  return buf;
+}
+
+/// A gnuplot single-quoted string literal ('' is the only escape).
+std::string gp_string(std::string_view s) {
+  std::string out = "'";
+  for (char c : s) {
+    out += c;
+    if (c == '\'') out += '\'';
+  }
+  return out + "'";
+}
+
+/// Text shown literally in enhanced-text mode (inside a single-quoted string).
+std::string literal(std::string_view s) {
+  std::string out;
+  for (char c : s) {
+    if (c == '_' || c == '^' || c == '{' || c == '}' || c == '@' || c == '&' || c == '~')
+      out += '\\';
+    out += c;
+  }
+  return out;
+}
+
+/// A unit inside a whitespace-separated column name: "mmHg s/min" -> "mmHg.s/min".
+std::string unit_token(std::string_view unit) {
+  std::string out;
+  for (char c : unit) out += (c == ' ' || c == '\t') ? '.' : c;
+  return out.empty() ? "-" : out;
+}
+
+std::string hr_text(double hr_bpm) { return heart_rate_dir_name(hr_bpm).substr(3); }
+
+// ---------------------------------------------------------------------------------------
+// Input CSV files ('#' comment lines, one header line, comma-separated numbers)
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
+    s.remove_suffix(1);
+  return s;
+}
+
+std::vector<std::string_view> split_commas(std::string_view line) {
+  std::vector<std::string_view> cells;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t end = line.find(',', start);
+    cells.push_back(trim(line.substr(start, end == std::string_view::npos ? end : end - start)));
+    if (end == std::string_view::npos) break;
+    start = end + 1;
+  }
+  return cells;
+}
+
+/// The named columns of a CSV file, read row by row until `keep` returns false for a row
+/// (that row is not stored). `label` names the file in messages.
+std::vector<std::vector<double>> read_csv_columns(
+    const fs::path& file, const std::string& label, const std::vector<std::string>& names,
+    const std::function<bool(const std::vector<double>&)>& keep = {}) {
+  std::ifstream in(file);
+  if (!in) throw std::runtime_error(label + ": cannot open " + file.string());
+  std::vector<std::vector<double>> columns(names.size());
+  std::vector<std::size_t> index;
+  std::vector<double> row(names.size());
+  std::string line;
+  std::size_t line_no = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    const std::string_view text = trim(line);
+    if (text.empty() || text.front() == '#') continue;
+    const auto cells = split_commas(text);
+    if (index.empty()) {
+      for (const auto& name : names) {
+        const auto it = std::find(cells.begin(), cells.end(), name);
+        if (it == cells.end())
+          throw std::runtime_error(label + ": no column '" + name + "' in the header line");
+        index.push_back(static_cast<std::size_t>(it - cells.begin()));
+      }
+      continue;
+    }
+    for (std::size_t c = 0; c < names.size(); ++c) {
+      if (index[c] >= cells.size())
+        throw std::runtime_error(label + " line " + std::to_string(line_no) + ": missing " +
+                                 names[c]);
+      const std::string_view cell = cells[index[c]];
+      double v = 0;
+      const auto [ptr, ec] = std::from_chars(cell.data(), cell.data() + cell.size(), v);
+      if (ec != std::errc() || ptr != cell.data() + cell.size())
+        throw std::runtime_error(label + " line " + std::to_string(line_no) + ": bad " +
+                                 names[c] + " value '" + std::string(cell) + "'");
+      row[c] = v;
+    }
+    if (keep && !keep(row)) break;
+    for (std::size_t c = 0; c < names.size(); ++c) columns[c].push_back(row[c]);
+  }
+  if (index.empty()) throw std::runtime_error(label + ": no header line");
+  if (columns.front().empty()) throw std::runtime_error(label + ": no data rows");
+  return columns;
+}
+
+// ---------------------------------------------------------------------------------------
+// Figure jobs
+
+struct Canvas {
+  int width = 900;
+  int height = 650;
+};
+
+struct FigureJob {
+  std::string name;
+  std::vector<std::pair<std::string, std::string>> data_files;  ///< file name, content
+  std::string script;
+  std::vector<std::string> outputs;  ///< files gnuplot must produce
+};
+
+std::string script_header(const std::string& name, std::string_view what,
+                          const std::vector<std::string>& data_files) {
+  std::ostringstream s;
+  s << "# " << name << ".gp: " << what << "\n"
+    << "# To restyle, edit this script and re-run `gnuplot " << name
+    << ".gp` inside this directory:\n# it reads its data by relative file name (";
+  for (std::size_t i = 0; i < data_files.size(); ++i) s << (i ? ", " : "") << data_files[i];
+  s << ") and writes " << name << ".png and " << name << ".svg.\n"
+    << "# Written by afsim (Anselmino et al. 2015, PLoS ONE 10(3): e0119868).\n\n"
+    << "set encoding utf8\n";
+  return s.str();
+}
+
+std::string png_terminal(const std::string& name, Canvas c) {
+  return "set terminal pngcairo size " + std::to_string(c.width) + "," +
+         std::to_string(c.height) + " enhanced font 'Sans,13' linewidth 1.5\nset output " +
+         gp_string(name + ".png") + "\n";
+}
+
+std::string svg_terminal(const std::string& name, Canvas c) {
+  return "set terminal svg size " + std::to_string(c.width) + "," + std::to_string(c.height) +
+         " enhanced font 'Arial,13' linewidth 1.5 background rgb 'white'\nset output " +
+         gp_string(name + ".svg") + "\n";
+}
+
+/// A script for one plot: PNG first, then `replot` into the SVG.
+std::string single_plot_script(const std::string& name, std::string_view what,
+                               const std::vector<std::string>& data_files, Canvas c,
+                               const std::string& settings, const std::string& plot) {
+  return script_header(name, what, data_files) + "\n" + png_terminal(name, c) + "\n" + settings +
+         "\n" + plot + "\n\n" + svg_terminal(name, c) + "replot\nset output\n";
+}
+
+/// Look shared by every figure.
+const char* kCommonStyle =
+    "set border 3 lw 1.2\n"
+    "set tics nomirror out scale 0.8\n"
+    "set grid back lc rgb '#d9d9d9' lw 1 dt solid\n"
+    "set key box lc rgb '#bbbbbb' opaque samplen 2.5 spacing 1.15\n";
+
+// ---------------------------------------------------------------------------------------
+// Fig 1: RR distributions
+
+struct RrHistogram {
+  long first_bin = 0;  ///< index of the first bin: [k, k + 1) * kRrBinS
+  std::vector<long> counts;
+  std::size_t n = 0;
+  double min_s = 0, max_s = 0;
+};
+
+RrHistogram histogram(const std::vector<double>& rr, const std::string& label) {
+  RrHistogram h;
+  for (double v : rr)
+    if (!std::isfinite(v) || v <= 0)
+      throw std::runtime_error(label + ": RR_s value " + num(v) + " is not a positive number");
+  h.min_s = *std::min_element(rr.begin(), rr.end());
+  h.max_s = *std::max_element(rr.begin(), rr.end());
+  h.first_bin = static_cast<long>(std::floor(h.min_s / kRrBinS));
+  const long last = static_cast<long>(std::floor(h.max_s / kRrBinS));
+  h.counts.assign(static_cast<std::size_t>(last - h.first_bin + 1), 0);
+  for (double v : rr) {
+    const long k = std::clamp(static_cast<long>(std::floor(v / kRrBinS)), h.first_bin, last);
+    ++h.counts[static_cast<std::size_t>(k - h.first_bin)];
+  }
+  h.n = rr.size();
+  return h;
+}
+
+/// The analytic RR density of the study's rhythm at one heart rate; empty for `fixed`.
+std::function<double(double)> rr_density(const RhythmParameters& r, double hr_bpm,
+                                         double& mean_s, double& sd_s) {
+  mean_s = 60.0 / hr_bpm;
+  if (r.kind == RhythmKind::af) {
+    const EmgDistribution d = EmgDistribution::from_rate_law(
+        mean_s, r.af_cv, r.af_gamma_slope_per_s2, r.af_gamma_intercept_per_s);
+    sd_s = d.sd_s();
+    return [d](double x) { return d.pdf(x); };
+  }
+  if (r.kind == RhythmKind::nsr && r.nsr_cv > 0) {
+    const double mu = mean_s, sigma = r.nsr_cv * mean_s;
+    sd_s = sigma;
+    return [mu, sigma](double x) {
+      const double z = (x - mu) / sigma;
+      return std::exp(-0.5 * z * z) / (sigma * std::sqrt(2.0 * kPi));
+    };
+  }
+  sd_s = 0;
+  return {};
+}
+
+FigureJob make_fig1(const fs::path& study, const StudyFigureInputs& in) {
+  FigureJob job;
+  job.name = "fig1_rr_distributions";
+  const std::string hist_file = job.name + "_hist.dat", pdf_file = job.name + "_pdf.dat";
+  const auto& hrs = in.hr_bpm;
+
+  std::vector<RrHistogram> hists;
+  std::vector<std::function<double(double)>> pdfs;
+  double lo = std::numeric_limits<double>::infinity(), hi = 0;
+  for (double hr : hrs) {
+    const std::string label = heart_rate_dir_name(hr) + "/beats.csv";
+    const auto cols = read_csv_columns(study / heart_rate_dir_name(hr) / "beats.csv", label,
+                                       {"RR_s"});
+    hists.push_back(histogram(cols[0], label));
+    double mean = 0, sd = 0;
+    try {
+      pdfs.push_back(rr_density(in.base.rhythm, hr, mean, sd));
+    } catch (const std::exception& e) {
+      throw std::runtime_error("RR density at " + hr_text(hr) + " bpm: " + e.what());
+    }
+    lo = std::min({lo, hists.back().min_s, mean - 4 * sd});
+    hi = std::max({hi, hists.back().max_s, mean + 6 * sd});
+  }
+  lo = std::max(0.0, std::floor(lo * 10 - 0.5) / 10);
+  hi = std::ceil(hi * 10 + 0.5) / 10;
+
+  // Histogram: one block per heart rate (gnuplot `index i`), padded with an empty bin on
+  // each side so that `steps` closes the outline; x is the left edge of the bin.
+  std::ostringstream h;
+  h << "# Fig 1: sampled RR intervals (RR_s of hr_<hr>/beats.csv), " << kRrBinS * 1000
+    << " ms bins; one block per heart rate, blocks separated by two blank lines\n"
+    << "# density = count / (beats * bin width), so each block integrates to 1\n"
+    << "# rr_left[s] rr_right[s] count[-] density[1/s]\n";
+  for (std::size_t i = 0; i < hrs.size(); ++i) {
+    const RrHistogram& g = hists[i];
+    if (i) h << "\n\n";
+    h << "# block " << i << ": " << hr_text(hrs[i]) << " bpm, " << g.n << " beats\n";
+    const double norm = 1.0 / (static_cast<double>(g.n) * kRrBinS);
+    const auto row = [&](long k, long count) {
+      h << num(static_cast<double>(k) * kRrBinS) << ' '
+        << num(static_cast<double>(k + 1) * kRrBinS) << ' ' << count << ' '
+        << num(static_cast<double>(count) * norm) << '\n';
+    };
+    row(g.first_bin - 1, 0);
+    for (std::size_t b = 0; b < g.counts.size(); ++b)
+      row(g.first_bin + static_cast<long>(b), g.counts[b]);
+    row(g.first_bin + static_cast<long>(g.counts.size()), 0);
+  }
+
+  // Analytic density on a common grid.
+  std::ostringstream p;
+  const char* law = in.base.rhythm.kind == RhythmKind::af ? "EMG rate law" : "Gaussian";
+  p << "# Fig 1: analytic RR probability density (" << law << ") at each heart rate\n# rr[s]";
+  for (double hr : hrs) p << " pdf_" << hr_text(hr) << "bpm[1/s]";
+  p << '\n';
+  const int steps = 1000;
+  for (int k = 0; k <= steps; ++k) {
+    const double x = lo + (hi - lo) * k / steps;
+    p << num(x);
+    for (const auto& f : pdfs) p << ' ' << num(f ? f(x) : kNaN);
+    p << '\n';
+  }
+  job.data_files = {{hist_file, h.str()}, {pdf_file, p.str()}};
+
+  const bool analytic = static_cast<bool>(pdfs.front());
+  const std::string law_title = in.base.rhythm.kind == RhythmKind::af ? "EMG" : "Gaussian";
+  std::ostringstream set;
+  set << kCommonStyle << "set title " << gp_string("RR distributions") << "\n"
+      << "set xlabel 'RR [s]'\nset ylabel 'probability density [1/s]'\n"
+      << "set xrange [" << num(lo) << ":" << num(hi) << "]\nset yrange [0:*]\n"
+      << "set offsets 0, 0, graph 0.06, 0\n"
+      << "set key top right Left reverse\n"
+      << "set style fill transparent solid 0.22 noborder\n";
+  std::ostringstream plot;
+  plot << "plot \\\n";
+  for (std::size_t i = 0; i < hrs.size(); ++i) {
+    const std::string c = gp_string(hr_colour(i));
+    plot << "  " << gp_string(hist_file) << " index " << i
+         << " using 1:4 with fillsteps lc rgb " << c << " notitle, \\\n"
+         << "  " << gp_string(hist_file) << " index " << i << " using 1:4 with steps lc rgb " << c
+         << " lw 0.6 notitle, \\\n";
+    if (pdfs[i]) {
+      plot << "  " << gp_string(pdf_file) << " using 1:" << i + 2 << " with lines lc rgb " << c
+           << " lw 2.5 title " << gp_string(hr_text(hrs[i]) + " bpm") << ", \\\n";
+    } else {
+      plot << "  keyentry with fillsteps lc rgb " << c << " title "
+           << gp_string(hr_text(hrs[i]) + " bpm") << ", \\\n";
+    }
+  }
+  if (analytic) plot << "  keyentry with lines lc rgb '#333333' lw 2.5 title "
+                     << gp_string("analytic " + law_title + " pdf") << ", \\\n";
+  plot << "  keyentry with fillsteps lc rgb '#555555' title "
+       << gp_string("simulated RR, " + num(kRrBinS * 1000) + " ms bins");
+  job.script = single_plot_script(job.name, "Fig 1, RR probability densities at each heart rate",
+                                  {hist_file, pdf_file}, {}, set.str(), plot.str());
+  return job;
+}
+
+// ---------------------------------------------------------------------------------------
+// Figs 2a, 3a, 4: indexes of Table 1 versus heart rate
+
+struct IndexSeries {
+  std::string key;     ///< Table 1 key
+  std::string label;   ///< enhanced-text name (P_{lv})
+  const char* colour;  ///< afsim colour
+  int point = 7;       ///< filled point type; the paper uses point + 1 (open)
+};
+
+const Table1Row& required_row(const Table1& t, const std::string& key) {
+  const Table1Row* r = t.find(key);
+  if (!r) throw std::runtime_error("table1.csv has no row '" + key + "'");
+  if (r->mean.size() < t.heart_rates_bpm.size() || r->sd.size() < t.heart_rates_bpm.size())
+    throw std::runtime_error("table1.csv row '" + key + "' has fewer values than heart rates");
+  return *r;
+}
+
+/// hr mean sd [mean sd ...] for the afsim table; every heart rate of the table.
+std::string afsim_dat(const Table1& t, const std::vector<IndexSeries>& series,
+                      std::string_view what) {
+  std::ostringstream s;
+  s << "# " << what << ": afsim mean and SD over the collected beats (table1.csv)\n# hr[bpm]";
+  std::vector<const Table1Row*> rows;
+  for (const auto& x : series) {
+    rows.push_back(&required_row(t, x.key));
+    const std::string u = unit_token(rows.back()->unit);
+    s << ' ' << x.key << "_mean[" << u << "] " << x.key << "_sd[" << u << "]";
+  }
+  s << '\n';
+  bool any = false;
+  for (std::size_t c = 0; c < t.heart_rates_bpm.size(); ++c) {
+    s << num(t.heart_rates_bpm[c]);
+    for (const Table1Row* r : rows) {
+      s << ' ' << num(r->mean[c]) << ' ' << num(r->sd[c]);
+      any = any || std::isfinite(r->mean[c]);
+    }
+    s << '\n';
+  }
+  if (t.heart_rates_bpm.empty() || !any)
+    throw std::runtime_error("table1.csv has no finite value of " + series.front().key);
+  return s.str();
+}
+
+/// The paper's values at the heart rates of the study that the paper has; empty if none.
+std::string paper_dat(const Table1& afsim, const Table1* paper,
+                      const std::vector<IndexSeries>& series, std::string_view what) {
+  if (!paper) return {};
+  std::ostringstream s;
+  s << "# " << what
+    << ": Anselmino et al. 2015, Table 1 (mean and SD), at the study's heart rates\n# hr[bpm]";
+  for (const auto& x : series) {
+    const Table1Row* r = paper->find(x.key);
+    const std::string u = unit_token(r ? r->unit : "");
+    s << ' ' << x.key << "_mean[" << u << "] " << x.key << "_sd[" << u << "]";
+  }
+  s << '\n';
+  std::size_t n = 0;
+  for (double hr : afsim.heart_rates_bpm) {
+    const int col = paper->column_of(hr);
+    if (col < 0) continue;
+    const auto c = static_cast<std::size_t>(col);
+    bool any = false;
+    std::ostringstream line;
+    line << num(hr);
+    for (const auto& x : series) {
+      const Table1Row* r = paper->find(x.key);
+      const double m = r && c < r->mean.size() ? r->mean[c] : kNaN;
+      const double sd = r && c < r->sd.size() ? r->sd[c] : kNaN;
+      any = any || std::isfinite(m);
+      line << ' ' << num(m) << ' ' << num(sd);
+    }
+    if (!any) continue;
+    s << line.str() << '\n';
+    ++n;
+  }
+  return n ? s.str() : std::string();
+}
+
+std::string hr_axis(const Table1& t) {
+  std::ostringstream s;
+  const auto& h = t.heart_rates_bpm;
+  const auto [mn, mx] = std::minmax_element(h.begin(), h.end());
+  const double pad = std::max(6.0, 0.08 * (*mx - *mn));
+  s << "set xlabel 'heart rate [bpm]'\nset xrange [" << num(*mn - pad) << ":" << num(*mx + pad)
+    << "]\n";
+  if (h.size() <= 12) {
+    s << "set xtics (";
+    for (std::size_t i = 0; i < h.size(); ++i) s << (i ? ", " : "") << num(h[i]);
+    s << ")\n";
+  }
+  s << "dx = " << num(kPaperOffsetBpm)
+    << "  # the paper's markers are drawn dx bpm to the right so the error bars stay apart\n";
+  return s.str();
+}
+
+/// Plot clauses: afsim as yerrorlines (filled points), the paper as yerrorbars (open).
+std::string vs_hr_plot(const std::vector<IndexSeries>& series, const std::string& afsim_file,
+                       const std::string& paper_file, bool paper_in_series_colour,
+                       bool titles) {
+  std::ostringstream p;
+  p << "plot \\\n";
+  const bool several = series.size() > 1;
+  for (std::size_t i = 0; i < series.size(); ++i) {
+    const auto& x = series[i];
+    const std::size_t m = 2 + 2 * i, sd = m + 1;
+    p << (i ? ", \\\n" : "") << "  " << gp_string(afsim_file) << " using 1:" << m << ":" << sd
+      << " with yerrorlines lc rgb " << gp_string(x.colour) << " lw 2 pt " << x.point
+      << " ps 1.3 "
+      << (titles ? "title " + gp_string(several ? x.label + " afsim" : "afsim (mean ± SD)")
+                 : "notitle");
+  }
+  if (!paper_file.empty()) {
+    for (std::size_t i = 0; i < series.size(); ++i) {
+      const auto& x = series[i];
+      const std::size_t m = 2 + 2 * i, sd = m + 1;
+      const std::string t = several ? x.label + " Anselmino et al. 2015"
+                                    : "Anselmino et al. 2015 (mean ± SD)";
+      p << ", \\\n  " << gp_string(paper_file) << " using ($1+dx):" << m << ":" << sd
+        << " with yerrorbars lc rgb " << gp_string(paper_in_series_colour ? x.colour : kPaperColour)
+        << " lw 1.5 pt " << x.point - 1 << " ps 1.6 "
+        << (titles ? "title " + gp_string(t) : "notitle");
+    }
+  }
+  return p.str();
+}
+
+FigureJob make_vs_hr_figure(const std::string& name, std::string_view what,
+                            const std::string& title, const std::string& ylabel,
+                            const std::vector<IndexSeries>& series, const StudyFigureInputs& in,
+                            const std::string& key_position) {
+  if (!in.afsim) throw std::runtime_error("no Table 1 of the study (inputs.afsim is null)");
+  FigureJob job;
+  job.name = name;
+  const std::string afile = name + ".dat", pfile = name + "_paper.dat";
+  job.data_files.emplace_back(afile, afsim_dat(*in.afsim, series, what));
+  const std::string paper = paper_dat(*in.afsim, in.paper, series, what);
+  std::vector<std::string> files = {afile};
+  if (!paper.empty()) {
+    job.data_files.emplace_back(pfile, paper);
+    files.push_back(pfile);
+  }
+  std::ostringstream set;
+  set << kCommonStyle << "set title " << gp_string(title) << "\n"
+      << hr_axis(*in.afsim) << "set ylabel " << gp_string(ylabel) << "\n"
+      << "set bars small\n"
+      << key_position;
+  job.script = single_plot_script(name, what, files, {}, set.str(),
+                                  vs_hr_plot(series, afile, paper.empty() ? "" : pfile,
+                                             series.size() > 1, true));
+  return job;
+}
+
+std::string unit_of(const StudyFigureInputs& in, const std::string& key) {
+  const Table1Row* r = in.afsim ? in.afsim->find(key) : nullptr;
+  return r ? r->unit : "";
+}
+
+FigureJob make_fig2a(const StudyFigureInputs& in) {
+  const std::vector<IndexSeries> s = {{"P_lv", "P_{lv}", "#0072B2", 7},
+                                      {"P_lves", "P_{lves}", "#D55E00", 5},
+                                      {"P_lved", "P_{lved}", "#009E73", 9}};
+  return make_vs_hr_figure(
+      "fig2a_lv_pressure_vs_hr", "Fig 2a, left ventricular pressure versus heart rate",
+      "Left ventricular pressure (mean ± SD)",
+      "left ventricular pressure [" + literal(unit_of(in, "P_lv")) + "]", s, in,
+      "set key outside right top vertical Left reverse\n");
+}
+
+FigureJob make_fig3a(const StudyFigureInputs& in) {
+  const std::vector<IndexSeries> s = {{"P_sas_syst", "P_{sas,syst}", "#D55E00", 5},
+                                      {"P_sas", "P_{sas}", "#0072B2", 7},
+                                      {"P_sas_dias", "P_{sas,dias}", "#009E73", 9}};
+  return make_vs_hr_figure(
+      "fig3a_systemic_pressure_vs_hr", "Fig 3a, systemic arterial pressure versus heart rate",
+      "Systemic arterial pressure (mean ± SD)",
+      "systemic arterial pressure [" + literal(unit_of(in, "P_sas")) + "]", s, in,
+      "set key outside right top vertical Left reverse\n");
+}
+
+struct Fig4Panel {
+  const char* key;
+  const char* file;
+  const char* label;  // enhanced text
+  const char* title;
+};
+
+constexpr std::array<Fig4Panel, 7> kFig4Panels = {{
+    {"SV", "fig4a_sv", "SV", "stroke volume"},
+    {"EF", "fig4b_ef", "EF", "ejection fraction"},
+    {"SW", "fig4c_sw", "SW", "stroke work"},
+    {"RPP", "fig4d_rpp", "RPP", "rate pressure product"},
+    {"TTI_min", "fig4e_tti_min", "TTI/min", "tension time index per minute"},
+    {"PVA_min", "fig4f_pva_min", "PVA/min", "pressure volume area per minute"},
+    {"SW_PVA", "fig4g_sw_pva", "SW/PVA", "left ventricular efficiency"},
+}};
+
+std::string fig4_ylabel(const StudyFigureInputs& in, const Fig4Panel& p) {
+  return std::string(p.label) + " [" + literal(unit_of(in, p.key)) + "]";
+}
+
+/// Key inside the plot, in the top corner away from the trend (the data fall from top left
+/// to bottom right when the index decreases with heart rate), with head room above the data.
+std::string fig4_key(const StudyFigureInputs& in, const char* key) {
+  const Table1Row* r = in.afsim ? in.afsim->find(key) : nullptr;
+  const bool falling = r && r->mean.size() >= 2 && r->mean.back() < r->mean.front();
+  return std::string("set key inside ") + (falling ? "top right" : "top left") +
+         " Left reverse\nset offsets 0, 0, graph 0.30, graph 0.05\n";
+}
+
+FigureJob make_fig4_single(const StudyFigureInputs& in, const Fig4Panel& panel, char letter) {
+  const std::vector<IndexSeries> s = {{panel.key, panel.label, kAfsimColour, 7}};
+  const std::string what = std::string("Fig 4") + letter + ", " + panel.title + " (" +
+                           panel.label + ") versus heart rate";
+  std::string title = panel.title;
+  title[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(title[0])));
+  FigureJob job = make_vs_hr_figure(panel.file, what, "(" + std::string(1, letter) + ") " + title,
+                                    fig4_ylabel(in, panel), s, in, fig4_key(in, panel.key));
+  return job;
+}
+
+FigureJob make_fig4(const StudyFigureInputs& in) {
+  if (!in.afsim) throw std::runtime_error("no Table 1 of the study (inputs.afsim is null)");
+  FigureJob job;
+  job.name = "fig4_lv_mechano_energetics";
+  const std::string afile = job.name + ".dat", pfile = job.name + "_paper.dat";
+  std::vector<IndexSeries> all;
+  for (const auto& p : kFig4Panels) all.push_back({p.key, p.label, kAfsimColour, 7});
+  const std::string what = "Fig 4, mechanic and energetic indexes of the left heart";
+  job.data_files.emplace_back(afile, afsim_dat(*in.afsim, all, what));
+  const std::string paper = paper_dat(*in.afsim, in.paper, all, what);
+  std::vector<std::string> files = {afile};
+  if (!paper.empty()) {
+    job.data_files.emplace_back(pfile, paper);
+    files.push_back(pfile);
+  }
+  const Canvas canvas{1000, 1450};
+  std::ostringstream s;
+  s << script_header(job.name, what, files) << "\n"
+    << "# `replot` cannot repeat a multiplot, so the figure is drawn once per output format.\n"
+    << "do for [fmt in 'png svg'] {\n"
+    << "if (fmt eq 'png') {\n"
+    << png_terminal(job.name, canvas) << "} else {\n"
+    << svg_terminal(job.name, canvas) << "}\n"
+    << "set xtics\nset ytics\nset yrange [*:*]\n"
+    << kCommonStyle << hr_axis(*in.afsim) << "set bars small\nunset key\n"
+    << "set offsets 0, 0, graph 0.08, graph 0.08\n"
+    << "set multiplot layout 4,2 title "
+    << gp_string("Mechanic and energetic indexes of the left heart (mean ± SD)") << " font ',15'"
+    << " margins 0.09, 0.98, 0.05, 0.94 spacing 0.10, 0.065\n";
+  for (std::size_t i = 0; i < kFig4Panels.size(); ++i) {
+    const auto& p = kFig4Panels[i];
+    const std::string title = p.title;
+    const char letter = static_cast<char>('a' + i);
+    s << "\n# (" << letter << ") " << p.key << "\n"
+      << "set title " << gp_string("(" + std::string(1, letter) + ") " + title) << "\n"
+      << "set ylabel " << gp_string(fig4_ylabel(in, p)) << "\n";
+    // Columns of the combined files: mean of index i in column 2 + 2 i.
+    const std::size_t m = 2 + 2 * i;
+    s << "plot " << gp_string(afile) << " using 1:" << m << ":" << m + 1
+      << " with yerrorlines lc rgb " << gp_string(kAfsimColour) << " lw 2 pt 7 ps 1.1";
+    if (!paper.empty())
+      s << ", \\\n  " << gp_string(pfile) << " using ($1+dx):" << m << ":" << m + 1
+        << " with yerrorbars lc rgb " << gp_string(kPaperColour) << " lw 1.5 pt 6 ps 1.4";
+    s << "\n";
+  }
+  // The eighth cell holds the legend.
+  s << "\n# legend in the eighth cell\n"
+    << "unset title\nunset xlabel\nunset ylabel\nunset xtics\nunset ytics\nunset border\n"
+    << "unset grid\n"
+    << "set xrange [0:1]\nset yrange [0:1]\n"
+    << "set key center center Left reverse box lc rgb '#bbbbbb' samplen 3 spacing 1.6 "
+       "font ',14'\n"
+    << "plot NaN notitle, keyentry with yerrorlines lc rgb " << gp_string(kAfsimColour)
+    << " lw 2 pt 7 ps 1.1 title 'afsim (mean ± SD)'";
+  if (!paper.empty())
+    s << ", \\\n  keyentry with yerrorbars lc rgb " << gp_string(kPaperColour)
+      << " lw 1.5 pt 6 ps 1.4 title 'Anselmino et al. 2015 (mean ± SD)'";
+  s << "\nunset multiplot\nset output\n}\n";
+  job.script = s.str();
+  return job;
+}
+
+// ---------------------------------------------------------------------------------------
+// Figs 2b, 3b: representative time series at the first and last heart rate
+
+FigureJob make_series_figure(const fs::path& study, const StudyFigureInputs& in,
+                             const std::string& name, std::string_view what,
+                             const std::string& column, const std::string& title,
+                             const std::string& ylabel) {
+  FigureJob job;
+  job.name = name;
+  const std::string file = name + ".dat";
+  std::vector<std::size_t> which = {0};
+  if (in.hr_bpm.size() > 1) which.push_back(in.hr_bpm.size() - 1);
+
+  std::vector<std::vector<std::vector<double>>> data;
+  double window = kSeriesWindowS;
+  for (std::size_t i : which) {
+    const double hr = in.hr_bpm[i];
+    const std::string label = heart_rate_dir_name(hr) + "/trace.csv";
+    const fs::path path = study / heart_rate_dir_name(hr) / "trace.csv";
+    if (!fs::exists(path))
+      throw std::runtime_error(label + " not found (the study must write traces, trace beats > 0)");
+    double t0 = kNaN;
+    auto cols = read_csv_columns(path, label, {"t_s", column}, [&](const std::vector<double>& r) {
+      if (std::isnan(t0)) t0 = r[0];
+      return r[0] - t0 <= kSeriesWindowS + 1e-9;
+    });
+    for (double& t : cols[0]) t -= t0;
+    window = std::min(window, cols[0].back());
+    data.push_back(std::move(cols));
+  }
+  if (!(window > 0)) throw std::runtime_error("trace.csv holds a single sample");
+
+  std::ostringstream d;
+  d << "# " << what << ": " << column << " of hr_<hr>/trace.csv over the first " << num(window)
+    << " s, time from the start of the trace;\n# one block per heart rate (gnuplot `index i`)\n"
+    << "# t[s] " << column << "\n";
+  for (std::size_t b = 0; b < which.size(); ++b) {
+    if (b) d << "\n\n";
+    d << "# block " << b << ": " << hr_text(in.hr_bpm[which[b]]) << " bpm\n";
+    const auto& cols = data[b];
+    for (std::size_t r = 0; r < cols[0].size() && cols[0][r] <= window + 1e-9; ++r)
+      d << num(cols[0][r]) << ' ' << num(cols[1][r]) << '\n';
+  }
+  job.data_files.emplace_back(file, d.str());
+
+  std::ostringstream set;
+  set << kCommonStyle << "set title " << gp_string(title) << "\n"
+      << "set xlabel 't [s]'\nset ylabel " << gp_string(ylabel) << "\n"
+      << "set xrange [0:" << num(window) << "]\n"
+      << "set offsets 0, 0, graph 0.22, graph 0.03\n"
+      << "set key inside top right horizontal Left reverse\n";
+  std::ostringstream plot;
+  plot << "plot \\\n";
+  for (std::size_t b = 0; b < which.size(); ++b)
+    plot << (b ? ", \\\n" : "") << "  " << gp_string(file) << " index " << b
+         << " using 1:2 with lines lc rgb " << gp_string(hr_colour(which[b])) << " lw 2 title "
+         << gp_string(hr_text(in.hr_bpm[which[b]]) + " bpm");
+  job.script = single_plot_script(name, what, {file}, {}, set.str(), plot.str());
+  return job;
+}
+
+// ---------------------------------------------------------------------------------------
+// Running and committing
+
+/// Removes the temporary directory unless released.
+class TemporaryDirectory {
+ public:
+  explicit TemporaryDirectory(fs::path p) : path_(std::move(p)) {}
+  ~TemporaryDirectory() {
+    if (!path_.empty() && !std::getenv("DEVKEEP")) {
+      std::error_code ec;
+      fs::remove_all(path_, ec);
+    }
+  }
+  TemporaryDirectory(const TemporaryDirectory&) = delete;
+  TemporaryDirectory& operator=(const TemporaryDirectory&) = delete;
+  const fs::path& path() const { return path_; }
+  void release() { path_.clear(); }
+
+ private:
+  fs::path path_;
+};
+
+void write_text(const fs::path& file, const std::string& content) {
+  std::ofstream out(file, std::ios::binary);
+  out << content;
+  out.close();
+  if (!out) throw std::runtime_error("cannot write " + file.string());
+}
+
+bool non_empty_file(const fs::path& p) {
+  std::error_code ec;
+  return fs::is_regular_file(p, ec) && fs::file_size(p, ec) > 0 && !ec;
+}
+
+std::runtime_error figure_error(const std::string& name, const std::string& reason) {
+  return std::runtime_error("figure " + name + ": " + reason);
+}
+
+}  // namespace
+
+void render_study_figures(const fs::path& study_dir, const StudyFigureInputs& in) {
+  const fs::path gnuplot = gnuplot::find_executable("gnuplot");
+  if (gnuplot.empty())
+    throw std::runtime_error("gnuplot not found: install gnuplot-nox (scripts/install-deps.sh)");
+  if (in.hr_bpm.empty()) throw std::runtime_error("figures: the study has no heart rates");
+
+  // Every figure's data and script, prepared in memory first.
+  std::vector<FigureJob> jobs;
+  const auto add = [&jobs](const std::string& name, const std::function<FigureJob()>& make) {
+    try {
+      jobs.push_back(make());
+    } catch (const std::exception& e) {
+      throw figure_error(name, e.what());
+    }
+  };
+  add("fig1_rr_distributions", [&] { return make_fig1(study_dir, in); });
+  add("fig2a_lv_pressure_vs_hr", [&] { return make_fig2a(in); });
+  add("fig2b_lv_pressure_series", [&] {
+    return make_series_figure(study_dir, in, "fig2b_lv_pressure_series",
+                              "Fig 2b, representative left ventricular pressure time series",
+                              "P_lv_mmHg", "Left ventricular pressure",
+                              "P_{lv} [mmHg]");
+  });
+  add("fig3a_systemic_pressure_vs_hr", [&] { return make_fig3a(in); });
+  add("fig3b_systemic_pressure_series", [&] {
+    return make_series_figure(study_dir, in, "fig3b_systemic_pressure_series",
+                              "Fig 3b, representative systemic arterial pressure time series",
+                              "P_sas_mmHg", "Systemic arterial pressure", "P_{sas} [mmHg]");
+  });
+  add("fig4_lv_mechano_energetics", [&] { return make_fig4(in); });
+  for (std::size_t i = 0; i < kFig4Panels.size(); ++i)
+    add(kFig4Panels[i].file,
+        [&, i] { return make_fig4_single(in, kFig4Panels[i], static_cast<char>('a' + i)); });
+
+  const fs::path final_dir = study_dir / "figures";
+  TemporaryDirectory tmp(study_dir / (".figures.tmp-" + std::to_string(::getpid())));
+  std::error_code ec;
+  fs::remove_all(tmp.path(), ec);  // a leftover of a crashed process with the same pid
+  if (!fs::create_directory(tmp.path(), ec) || ec)
+    throw std::runtime_error("figures: cannot create " + tmp.path().string() + ": " +
+                             (ec ? ec.message() : "already exists"));
+
+  std::vector<gnuplot::ScriptJob> scripts;
+  for (auto& job : jobs) {
+    try {
+      for (const auto& [file, content] : job.data_files) write_text(tmp.path() / file, content);
+      write_text(tmp.path() / (job.name + ".gp"), job.script);
+    } catch (const std::exception& e) {
+      throw figure_error(job.name, e.what());
+    }
+    scripts.push_back({tmp.path(), job.name + ".gp", tmp.path() / (job.name + ".log")});
+  }
+
+  const auto outcomes = gnuplot::run_scripts(gnuplot, scripts, kGnuplotTimeout);
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    const auto& job = jobs[i];
+    if (!outcomes[i].ok) throw figure_error(job.name, outcomes[i].reason);
+    for (const char* ext : {".png", ".svg"}) {
+      if (!non_empty_file(tmp.path() / (job.name + ext))) {
+        std::string why = std::string("gnuplot wrote no ") + job.name + ext;
+        const std::string log = gnuplot::log_excerpt(scripts[i].stderr_log);
+        if (!log.empty()) why += ": " + log;
+        throw figure_error(job.name, why);
+      }
+    }
+  }
+  for (const auto& s : scripts) fs::remove(s.stderr_log, ec);
+
+  fs::remove_all(final_dir, ec);
+  if (ec)
+    throw std::runtime_error("figures: cannot remove the old " + final_dir.string() + ": " +
+                             ec.message());
+  fs::rename(tmp.path(), final_dir, ec);
+  if (ec)
+    throw std::runtime_error("figures: cannot rename " + tmp.path().string() + " to " +
+                             final_dir.string() + ": " + ec.message());
+  tmp.release();
+}
+
+}  // namespace afsim

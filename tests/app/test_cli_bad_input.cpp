@@ -1,0 +1,620 @@
+// Black-box tests of the afsim binary on bad input. For every class of bad input the program
+// must exit with code 2, print exactly one line on stderr that names the problem (key, option
+// or path), print nothing on stdout, and leave no file behind in the output directory (nor
+// create it). Run failures (exit 1) and interruptions (exit 130) must leave no output either.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <spawn.h>
+#include <sys/types.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <iterator>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+extern char** environ;
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct RunResult {
+  int exit_code = -1;  ///< WEXITSTATUS, or -1 if the process did not exit normally
+  int signal = 0;      ///< terminating signal, if any
+  std::string out;     ///< stdout
+  std::string err;     ///< stderr
+};
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+void write_text(const fs::path& p, const std::string& text) {
+  std::ofstream out(p, std::ios::binary | std::ios::trunc);
+  out << text;
+  ASSERT_TRUE(out.good()) << "cannot write " << p;
+}
+
+/// A started afsim process whose stdout and stderr go to files in `capture_dir`.
+class Process {
+ public:
+  Process(const std::vector<std::string>& args, const fs::path& capture_dir)
+      : out_path_(capture_dir / ".afsim-stdout"), err_path_(capture_dir / ".afsim-stderr") {
+    std::vector<std::string> argv_s{AFSIM_BINARY};
+    argv_s.insert(argv_s.end(), args.begin(), args.end());
+    std::vector<char*> argv;
+    for (auto& s : argv_s) argv.push_back(s.data());
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, 1, out_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_addopen(&fa, 2, err_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int rc = posix_spawn(&pid_, AFSIM_BINARY, &fa, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&fa);
+    if (rc != 0) {
+      pid_ = -1;
+      ADD_FAILURE() << "posix_spawn(" << AFSIM_BINARY << ") failed: " << rc;
+    }
+  }
+  Process(const Process&) = delete;
+  Process& operator=(const Process&) = delete;
+  ~Process() {
+    if (pid_ > 0) {
+      ::kill(pid_, SIGKILL);
+      wait();
+    }
+  }
+
+  pid_t pid() const { return pid_; }
+
+  RunResult wait() {
+    RunResult r;
+    if (pid_ <= 0) return r;
+    int status = 0;
+    while (::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
+    }
+    pid_ = -1;
+    if (WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
+    if (WIFSIGNALED(status)) r.signal = WTERMSIG(status);
+    r.out = read_text(out_path_);
+    r.err = read_text(err_path_);
+    std::error_code ec;
+    fs::remove(out_path_, ec);
+    fs::remove(err_path_, ec);
+    return r;
+  }
+
+ private:
+  fs::path out_path_, err_path_;
+  pid_t pid_ = -1;
+};
+
+RunResult run_afsim(const std::vector<std::string>& args, const fs::path& capture_dir) {
+  Process p(args, capture_dir);
+  return p.wait();
+}
+
+std::string join(const std::vector<std::string>& args) {
+  std::string s = "afsim";
+  for (const auto& a : args) s += " '" + a + "'";
+  return s;
+}
+
+/// Every entry (hidden files included) of a directory, for failure messages.
+std::vector<std::string> listing(const fs::path& dir) {
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    names.push_back(e.path().filename().string());
+  return names;
+}
+
+std::string describe(const std::vector<std::string>& names) {
+  std::string s;
+  for (const auto& n : names) s += (s.empty() ? "" : ", ") + n;
+  return "[" + s + "]";
+}
+
+/// The single line of `err` (without its newline); fails the test if there is not exactly one.
+std::string single_line(const std::string& err, const std::string& what) {
+  EXPECT_FALSE(err.empty()) << what << ": nothing on stderr";
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1)
+      << what << ": stderr is not exactly one line:\n"
+      << err;
+  EXPECT_TRUE(!err.empty() && err.back() == '\n') << what << ": stderr line is not terminated";
+  std::string line = err.substr(0, err.find('\n'));
+  EXPECT_FALSE(line.empty()) << what;
+  return line;
+}
+
+class CliBadInput : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    root_ = fs::path(::testing::TempDir()) / ("afsim-test-" + std::to_string(::getpid()) + "-" +
+                                              info->test_suite_name() + "-" + info->name());
+    fs::remove_all(root_);
+    fs::create_directories(root_);
+  }
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(root_, ec);
+  }
+
+  /// Writes a config file made of `base = "anselmino2015-af"` and `body`; returns its path.
+  fs::path based_config(const std::string& name, const std::string& body) {
+    const fs::path p = root_ / name;
+    write_text(p, "base = \"anselmino2015-af\"\n" + body);
+    return p;
+  }
+
+  /// Runs `args` once with a not yet existing (nested) --out path and once with an existing
+  /// empty --out directory. Both times: exit 2, exactly one stderr line (the same) containing
+  /// every `needle`, empty stdout, and no file left behind. Returns the stderr line.
+  std::string expect_input_error(const std::vector<std::string>& args,
+                                 const std::vector<std::string>& needles) {
+    const fs::path parent = root_ / "results";
+    const fs::path out = parent / "out";
+    std::string first;
+    for (const bool existing : {false, true}) {
+      if (existing) fs::create_directories(out);
+      std::vector<std::string> full = args;
+      full.push_back("--out");
+      full.push_back(out.string());
+      const std::string what = join(full) + (existing ? " [existing out dir]" : "");
+      const RunResult r = run_afsim(full, root_);
+      EXPECT_EQ(r.exit_code, 2) << what << "\nstderr: " << r.err;
+      EXPECT_EQ(r.signal, 0) << what;
+      EXPECT_EQ(r.out, "") << what << ": stdout should be empty on an input error";
+      const std::string line = single_line(r.err, what);
+      EXPECT_EQ(line.rfind("afsim: error: ", 0), 0u) << what << ": " << line;
+      for (const auto& n : needles)
+        EXPECT_NE(line.find(n), std::string::npos)
+            << what << ": message does not mention '" << n << "': " << line;
+      if (existing) {
+        EXPECT_TRUE(fs::is_directory(out)) << what;
+        EXPECT_TRUE(listing(out).empty()) << what << ": left " << describe(listing(out));
+        EXPECT_EQ(line, first) << what << ": message depends on the state of --out";
+      } else {
+        EXPECT_FALSE(fs::exists(parent)) << what << ": created " << parent;
+        first = line;
+        std::cout << "[ stderr   ] " << line << '\n';
+      }
+    }
+    fs::remove_all(parent);
+    return first;
+  }
+
+  fs::path root_;
+};
+
+constexpr const char* kShort[] = {"--beats", "2", "--transient", "0", "--quiet"};
+std::vector<std::string> short_run(std::vector<std::string> extra) {
+  std::vector<std::string> a{"run"};
+  a.insert(a.end(), std::begin(kShort), std::end(kShort));
+  a.insert(a.end(), extra.begin(), extra.end());
+  return a;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Config-file keys and values
+
+TEST_F(CliBadInput, UnknownConfigKeySuggestsClosestValidKey) {
+  const auto cfg = based_config("typo.toml", "[heart.lv]\nE_activ_mmHg_per_ml = 2.5\n");
+  expect_input_error({"run", "--config", cfg.string()},
+                     {cfg.string() + ":3", "unknown key", "'heart.lv.E_activ_mmHg_per_ml'",
+                      "did you mean 'heart.lv.E_active_mmHg_per_ml'"});
+}
+
+TEST_F(CliBadInput, UnknownSectionKeySuggestsClosestValidKey) {
+  const auto cfg = based_config("section.toml", "[hart.lv]\nE_active_mmHg_per_ml = 2.5\n");
+  expect_input_error({"run", "--config", cfg.string()},
+                     {"'hart.lv.E_active_mmHg_per_ml'", "'heart.lv.E_active_mmHg_per_ml'"});
+}
+
+TEST_F(CliBadInput, UnknownKeyViaSetSuggestsClosestValidKey) {
+  expect_input_error(
+      {"run", "--set", "heart.lv.E_activ_mmHg_per_ml=2.5"},
+      {"--set", "'heart.lv.E_activ_mmHg_per_ml'", "did you mean 'heart.lv.E_active_mmHg_per_ml'"});
+}
+
+TEST_F(CliBadInput, StringWhereNumberRequired) {
+  const auto cfg = based_config("type.toml", "[systemic.artery]\nC_ml_per_mmHg = \"1.6\"\n");
+  expect_input_error(
+      {"run", "--config", cfg.string()},
+      {cfg.string() + ":3", "systemic.artery.C_ml_per_mmHg", "must be a number", "string"});
+}
+
+TEST_F(CliBadInput, FloatWhereIntegerRequired) {
+  const auto cfg = based_config("int.toml", "[simulation]\nbeats = 20.5\n");
+  expect_input_error({"run", "--config", cfg.string()},
+                     {cfg.string() + ":3", "simulation.beats", "integer"});
+}
+
+TEST_F(CliBadInput, NumberWhereBooleanRequired) {
+  expect_input_error({"run", "--set", "activation.atria_active=1"},
+                     {"activation.atria_active", "true or false"});
+}
+
+TEST_F(CliBadInput, UnknownChoiceValue) {
+  expect_input_error({"run", "--set", "valves.model=\"magic\""},
+                     {"valves.model", "magic", "dynamic", "ideal"});
+}
+
+TEST_F(CliBadInput, ArrayValueIsRejected) {
+  expect_input_error({"run", "--set", "heart.lv.V0_ml=[1, 2]"},
+                     {"heart.lv.V0_ml", "unsupported type"});
+}
+
+TEST_F(CliBadInput, NegativeCompliance) {
+  const auto cfg = based_config("negc.toml", "[systemic.artery]\nC_ml_per_mmHg = -1\n");
+  expect_input_error(
+      {"run", "--config", cfg.string()},
+      {cfg.string() + ":3", "systemic.artery.C_ml_per_mmHg", "-1", "out of range", "> 0 ml/mmHg"});
+}
+
+TEST_F(CliBadInput, ZeroCompliance) {
+  expect_input_error({"run", "--set", "pulmonary.veins.C_ml_per_mmHg=0"},
+                     {"pulmonary.veins.C_ml_per_mmHg", "out of range", "> 0"});
+}
+
+TEST_F(CliBadInput, ZeroResistanceWherePositiveRequired) {
+  const auto cfg = based_config("zeror.toml", "[systemic.veins]\nR_mmHg_s_per_ml = 0.0\n");
+  expect_input_error(
+      {"run", "--config", cfg.string()},
+      {cfg.string() + ":3", "systemic.veins.R_mmHg_s_per_ml", "out of range", "> 0 mmHg s/ml"});
+}
+
+TEST_F(CliBadInput, NegativeResistanceWherePositiveRequired) {
+  const auto cfg = based_config("negr.toml", "[pulmonary.veins]\nR_mmHg_s_per_ml = -0.5\n");
+  expect_input_error(
+      {"run", "--config", cfg.string()},
+      {cfg.string() + ":3", "pulmonary.veins.R_mmHg_s_per_ml", "-0.5", "out of range"});
+}
+
+TEST_F(CliBadInput, NegativeResistanceWhereNonNegativeRequired) {
+  const auto cfg = based_config("negr0.toml", "[systemic.artery]\nR_mmHg_s_per_ml = -0.05\n");
+  expect_input_error({"run", "--config", cfg.string()},
+                     {cfg.string() + ":3", "systemic.artery.R_mmHg_s_per_ml", ">= 0"});
+}
+
+TEST_F(CliBadInput, ThetaMinEqualToThetaMax) {
+  const auto cfg = based_config("theta_eq.toml",
+                                "[valves.aortic]\ntheta_min_deg = 60.0\ntheta_max_deg = 60.0\n");
+  expect_input_error({"run", "--config", cfg.string()},
+                     {"valves.aortic", "theta_min_deg", "theta_max_deg", "60"});
+}
+
+TEST_F(CliBadInput, ThetaMinAboveThetaMax) {
+  const auto cfg = based_config("theta_gt.toml",
+                                "[valves.mitral]\ntheta_min_deg = 70.0\ntheta_max_deg = 50.0\n");
+  expect_input_error({"run", "--config", cfg.string()},
+                     {"valves.mitral", "theta_min_deg", "theta_max_deg", "70", "50"});
+}
+
+TEST_F(CliBadInput, NanValue) {
+  const auto cfg = based_config("nan.toml", "[heart.lv]\nE_active_mmHg_per_ml = nan\n");
+  expect_input_error({"run", "--config", cfg.string()},
+                     {cfg.string() + ":3", "heart.lv.E_active_mmHg_per_ml", "nan"});
+}
+
+TEST_F(CliBadInput, InfValue) {
+  const auto cfg = based_config("inf.toml", "[systemic.artery]\nC_ml_per_mmHg = inf\n");
+  expect_input_error({"run", "--config", cfg.string()},
+                     {cfg.string() + ":3", "systemic.artery.C_ml_per_mmHg", "inf"});
+}
+
+TEST_F(CliBadInput, NegativeInfValueViaSet) {
+  expect_input_error({"run", "--set", "contractility.offset_mmHg_per_ml=-inf"},
+                     {"contractility.offset_mmHg_per_ml", "-inf"});
+}
+
+TEST_F(CliBadInput, ClosureAngleNeedsDynamicValves) {
+  const auto cfg = based_config("closure.toml",
+                                "[valves]\nmodel = \"ideal\"\n[simulation]\nclosure = \"angle\"\n");
+  expect_input_error({"run", "--config", cfg.string()},
+                     {"simulation.closure", "angle", "valves.model", "dynamic", "ideal"});
+}
+
+TEST_F(CliBadInput, RrMinNotBelowMeanRr) {
+  expect_input_error({"run", "--rhythm", "fixed", "--hr", "250", "--set", "rhythm.rr_min_s=0.3"},
+                     {"rhythm.rr_min_s", "mean RR"});
+}
+
+// ---------------------------------------------------------------------------------------------
+// Heart rate and beat counts
+
+TEST_F(CliBadInput, HeartRateBelowAfRange) {
+  expect_input_error({"run", "--hr", "45"}, {"rhythm.hr_bpm", "45", "49.4", "160.8", "bpm"});
+}
+
+TEST_F(CliBadInput, HeartRateAboveAfRange) {
+  expect_input_error({"run", "--rhythm", "af", "--hr", "170"},
+                     {"rhythm.hr_bpm", "170", "49.4", "160.8", "bpm"});
+}
+
+TEST_F(CliBadInput, HeartRateAboveAfRangeInConfig) {
+  const auto cfg = based_config("hr.toml", "[rhythm]\nkind = \"af\"\nhr_bpm = 170.0\n");
+  expect_input_error({"run", "--config", cfg.string()}, {"rhythm.hr_bpm", "49.4", "160.8"});
+}
+
+TEST_F(CliBadInput, HeartRateOutsideOptionRange) {
+  expect_input_error({"run", "--rhythm", "fixed", "--hr", "300"}, {"--hr", "300"});
+}
+
+TEST_F(CliBadInput, ZeroBeatsOnCommandLine) {
+  expect_input_error({"run", "--beats", "0"}, {"--beats", "0"});
+}
+
+TEST_F(CliBadInput, ZeroBeatsInConfig) {
+  const auto cfg = based_config("beats.toml", "[simulation]\nbeats = 0\n");
+  expect_input_error({"run", "--config", cfg.string()},
+                     {cfg.string() + ":3", "simulation.beats", "out of range"});
+}
+
+TEST_F(CliBadInput, ZeroBeatsViaSet) {
+  expect_input_error({"run", "--set", "simulation.beats=0"}, {"simulation.beats", "out of range"});
+}
+
+TEST_F(CliBadInput, NegativeTransientOnCommandLine) {
+  expect_input_error({"run", "--transient", "-1"}, {"--transient"});
+}
+
+// ---------------------------------------------------------------------------------------------
+// Files, presets and syntax
+
+TEST_F(CliBadInput, MalformedTomlNamesFileAndLine) {
+  const auto cfg = based_config("syntax.toml", "[heart.lv\nE_active_mmHg_per_ml = 2.5\n");
+  expect_input_error({"run", "--config", cfg.string()}, {cfg.string() + ":2", "syntax error"});
+}
+
+TEST_F(CliBadInput, MalformedTomlValueNamesFileAndLine) {
+  const auto cfg =
+      based_config("syntax2.toml", "[heart.lv]\nV0_ml = 5.0\nE_active_mmHg_per_ml = = 2.5\n");
+  expect_input_error({"run", "--config", cfg.string()}, {cfg.string() + ":4", "syntax error"});
+}
+
+TEST_F(CliBadInput, MalformedSetValue) {
+  expect_input_error({"run", "--set", "heart.lv.V0_ml=abc"},
+                     {"--set", "heart.lv.V0_ml=abc", "syntax error"});
+}
+
+TEST_F(CliBadInput, UnknownPresetOption) {
+  expect_input_error({"run", "--preset", "nosuch"}, {"--preset", "nosuch", "anselmino2015-af"});
+}
+
+TEST_F(CliBadInput, UnknownPresetAsBase) {
+  const fs::path cfg = root_ / "base.toml";
+  write_text(cfg, "base = \"nosuch\"\n");
+  expect_input_error(
+      {"run", "--config", cfg.string()},
+      {"unknown preset", "'nosuch'", "anselmino2015-af", "nsr", "korakianitis-shi-2006"});
+}
+
+TEST_F(CliBadInput, BaseThatIsNotAString) {
+  const fs::path cfg = root_ / "base3.toml";
+  write_text(cfg, "base = 3\n");
+  expect_input_error({"run", "--config", cfg.string()}, {cfg.string() + ":1", "base"});
+}
+
+TEST_F(CliBadInput, MissingKeyInConfigWithoutBase) {
+  const fs::path cfg = root_ / "nobase.toml";
+  write_text(cfg, "[heart.lv]\nE_active_mmHg_per_ml = 2.5\n");
+  expect_input_error({"run", "--config", cfg.string()},
+                     {"missing key", "'heart.pressure_offset_mmHg'", "base"});
+}
+
+TEST_F(CliBadInput, CompleteConfigMissingOneKey) {
+  // The full dump of a preset is a complete config; drop its hr_bpm line.
+  const RunResult dump = run_afsim({"params", "--preset", "anselmino2015-af"}, root_);
+  ASSERT_EQ(dump.exit_code, 0) << dump.err;
+  std::istringstream in(dump.out);
+  std::string text, line;
+  int dropped = 0;
+  while (std::getline(in, line)) {
+    if (line.rfind("hr_bpm = ", 0) == 0) {
+      ++dropped;
+      continue;
+    }
+    text += line + '\n';
+  }
+  ASSERT_EQ(dropped, 1);
+  ASSERT_EQ(text.find("base ="), std::string::npos);
+  const fs::path cfg = root_ / "complete-minus-hr.toml";
+  write_text(cfg, text);
+  expect_input_error({"run", "--config", cfg.string()}, {"missing key", "'rhythm.hr_bpm'"});
+}
+
+TEST_F(CliBadInput, NonexistentConfigFile) {
+  const fs::path cfg = root_ / "no-such-dir" / "missing.toml";
+  expect_input_error({"run", "--config", cfg.string()}, {"--config", cfg.string()});
+}
+
+TEST_F(CliBadInput, DirectoryAsConfigFile) {
+  const fs::path cfg = root_ / "configs";
+  fs::create_directories(cfg);
+  expect_input_error({"run", "--config", cfg.string()}, {"--config", cfg.string(), "directory"});
+}
+
+TEST_F(CliBadInput, PresetAndConfigTogether) {
+  const auto cfg = based_config("ok.toml", "");
+  expect_input_error({"run", "--preset", "nsr", "--config", cfg.string()},
+                     {"--preset", "--config"});
+}
+
+// ---------------------------------------------------------------------------------------------
+// Command-line syntax
+
+TEST_F(CliBadInput, SetWithoutEquals) {
+  expect_input_error({"run", "--set", "rhythm.hr_bpm"}, {"--set", "'rhythm.hr_bpm'", "KEY=VALUE"});
+}
+
+TEST_F(CliBadInput, UnknownOption) { expect_input_error({"run", "--bogus"}, {"--bogus"}); }
+
+TEST_F(CliBadInput, NonNumericHeartRate) {
+  expect_input_error({"run", "--hr", "abc"}, {"--hr", "abc"});
+}
+
+TEST_F(CliBadInput, NonNumericBeats) {
+  expect_input_error({"run", "--beats", "many"}, {"--beats", "many"});
+}
+
+TEST_F(CliBadInput, InvalidRhythm) {
+  expect_input_error({"run", "--rhythm", "sinus"}, {"--rhythm", "sinus", "af", "nsr", "fixed"});
+}
+
+TEST_F(CliBadInput, MissingOptionValue) {
+  // --out is appended after --hr, so --hr gets no number.
+  expect_input_error({"run", "--beats", "2", "--hr"}, {"--hr"});
+}
+
+TEST_F(CliBadInput, MissingOut) {
+  const RunResult r = run_afsim({"run", "--beats", "2"}, root_);
+  EXPECT_EQ(r.exit_code, 2);
+  const std::string line = single_line(r.err, "afsim run without --out");
+  EXPECT_NE(line.find("--out"), std::string::npos) << line;
+  std::cout << "[ stderr   ] " << line << '\n';
+}
+
+TEST_F(CliBadInput, UnknownSubcommandIsNamed) {
+  const RunResult r = run_afsim({"simulate", "--beats", "2"}, root_);
+  EXPECT_EQ(r.exit_code, 2);
+  const std::string line = single_line(r.err, "afsim simulate");
+  std::cout << "[ stderr   ] " << line << '\n';
+  EXPECT_NE(line.find("simulate"), std::string::npos)
+      << "the message should name the unknown command: " << line;
+}
+
+TEST_F(CliBadInput, ParamsCommandReportsInputErrorsTheSameWay) {
+  const auto cfg = based_config("negc.toml", "[systemic.artery]\nC_ml_per_mmHg = -1\n");
+  const RunResult r = run_afsim({"params", "--config", cfg.string()}, root_);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.out, "");
+  const std::string line = single_line(r.err, "afsim params");
+  EXPECT_NE(line.find("systemic.artery.C_ml_per_mmHg"), std::string::npos) << line;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Unwritable output locations
+
+TEST_F(CliBadInput, OutputPathBelowARegularFile) {
+  const fs::path file = root_ / "file.txt";
+  write_text(file, "keep me\n");
+  const fs::path out = file / "out";
+  const RunResult r = run_afsim(short_run({"--out", out.string()}), root_);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_EQ(r.out, "");
+  const std::string line = single_line(r.err, "--out below a regular file");
+  EXPECT_NE(line.find(out.string()), std::string::npos) << line;
+  std::cout << "[ stderr   ] " << line << '\n';
+  EXPECT_TRUE(fs::is_regular_file(file));
+  EXPECT_EQ(read_text(file), "keep me\n");
+  EXPECT_EQ(describe(listing(root_)), "[file.txt]");
+}
+
+TEST_F(CliBadInput, OutputPathIsARegularFile) {
+  const fs::path file = root_ / "results.txt";
+  write_text(file, "keep me\n");
+  const RunResult r = run_afsim(short_run({"--out", file.string()}), root_);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_EQ(r.out, "");
+  const std::string line = single_line(r.err, "--out is a regular file");
+  EXPECT_NE(line.find(file.string()), std::string::npos) << line;
+  EXPECT_NE(line.find("not a directory"), std::string::npos) << line;
+  std::cout << "[ stderr   ] " << line << '\n';
+  EXPECT_TRUE(fs::is_regular_file(file));
+  EXPECT_EQ(read_text(file), "keep me\n");
+  EXPECT_EQ(describe(listing(root_)), "[results.txt]");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Failures after the output directory was prepared: no output, no directories left behind.
+
+const std::vector<std::string> kSolverFailure = {"--set", "solver.max_steps_per_beat=100",
+                                                 "--set", "solver.rtol=1e-9",
+                                                 "--set", "solver.atol=1e-9"};
+
+TEST_F(CliBadInput, SimulationFailureLeavesNoOutput) {
+  const fs::path out = root_ / "out";
+  auto args = short_run(kSolverFailure);
+  args.insert(args.end(), {"--out", out.string()});
+  const RunResult r = run_afsim(args, root_);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  const std::string line = single_line(r.err, "solver failure");
+  EXPECT_NE(line.find("simulation failed"), std::string::npos) << line;
+  EXPECT_FALSE(fs::exists(out)) << "left " << describe(listing(out));
+}
+
+TEST_F(CliBadInput, SimulationFailureKeepsExistingFiles) {
+  const fs::path out = root_ / "out";
+  fs::create_directories(out);
+  write_text(out / "summary.json", "old\n");
+  auto args = short_run(kSolverFailure);
+  args.insert(args.end(), {"--out", out.string()});
+  const RunResult r = run_afsim(args, root_);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_EQ(describe(listing(out)), "[summary.json]");
+  EXPECT_EQ(read_text(out / "summary.json"), "old\n");
+}
+
+TEST_F(CliBadInput, SimulationFailureRemovesCreatedParentDirectories) {
+  const fs::path top = root_ / "a";
+  const fs::path out = top / "b" / "out";
+  auto args = short_run(kSolverFailure);
+  args.insert(args.end(), {"--out", out.string()});
+  const RunResult r = run_afsim(args, root_);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_FALSE(fs::exists(top)) << "the run created " << top << " and did not remove it";
+}
+
+/// Starts a long run, waits until it is simulating, sends `sig`; returns the result.
+RunResult interrupt_long_run(const fs::path& out, const fs::path& root, int sig) {
+  Process p({"run", "--beats", "1000000", "--transient", "0", "--quiet", "--out", out.string()},
+            root);
+  // The output directory appears after the signal handlers are installed and the parameters
+  // are valid; give the run a moment to enter the beat loop.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (!fs::exists(out) && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  if (p.pid() > 0) ::kill(p.pid(), sig);
+  return p.wait();
+}
+
+TEST_F(CliBadInput, InterruptLeavesNoOutputAndExits130) {
+  const fs::path out = root_ / "out";
+  fs::create_directories(out);
+  write_text(out / "summary.json", "old\n");
+  for (const int sig : {SIGINT, SIGTERM}) {
+    const RunResult r = interrupt_long_run(out, root_, sig);
+    EXPECT_EQ(r.signal, 0) << "killed by signal " << r.signal;
+    EXPECT_EQ(r.exit_code, 130) << r.err;
+    const std::string line = single_line(r.err, "interrupted run");
+    EXPECT_NE(line.find("interrupted"), std::string::npos) << line;
+    EXPECT_EQ(describe(listing(out)), "[summary.json]");
+    EXPECT_EQ(read_text(out / "summary.json"), "old\n");
+  }
+}
+
+TEST_F(CliBadInput, InterruptRemovesCreatedOutputDirectories) {
+  const fs::path top = root_ / "a";
+  const fs::path out = top / "out";
+  const RunResult r = interrupt_long_run(out, root_, SIGINT);
+  EXPECT_EQ(r.exit_code, 130) << r.err;
+  EXPECT_FALSE(fs::exists(out)) << "left " << describe(listing(out));
+  EXPECT_FALSE(fs::exists(top)) << "the run created " << top << " and did not remove it";
+}
+
+}  // namespace

@@ -1,0 +1,514 @@
+// In-process tests of the TOML configuration loader: layering (preset base chain, config file,
+// --set overrides in order), validation errors (ConfigError messages naming file, line and
+// key), the parameters_to_toml round trip, the key list, the shipped presets and the example
+// configs in examples/.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <initializer_list>
+#include <iterator>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "afsim/io/config_loader.hpp"
+#include "afsim/model/parameters.hpp"
+
+namespace afsim {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string l; std::getline(in, l);) out.push_back(l);
+  return out;
+}
+
+/// The (dotted key, line index) pairs of a simple TOML document (a parameters_to_toml dump or a
+/// preset file: `[section]` headers and `key = value` lines).
+std::vector<std::pair<std::string, std::size_t>> toml_keys(const std::vector<std::string>& lines) {
+  std::vector<std::pair<std::string, std::size_t>> out;
+  std::string section;
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    const std::string& l = lines[i];
+    if (l.empty() || l[0] == '#') continue;
+    if (l[0] == '[') {
+      section = l.substr(1, l.find(']') - 1);
+      continue;
+    }
+    const std::string key = l.substr(0, l.find(' '));
+    out.emplace_back(section.empty() ? key : section + "." + key, i);
+  }
+  return out;
+}
+
+ConfigRequest with_overrides(std::initializer_list<std::string> overrides) {
+  ConfigRequest r;
+  r.overrides = overrides;
+  return r;
+}
+
+ConfigRequest with_preset(const std::string& name) {
+  ConfigRequest r;
+  r.preset = name;
+  return r;
+}
+
+class ConfigLoader : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    root_ = fs::path(::testing::TempDir()) / ("afsim-test-" + std::to_string(::getpid()) + "-" +
+                                              info->test_suite_name() + "-" + info->name());
+    fs::remove_all(root_);
+    fs::create_directories(root_);
+  }
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(root_, ec);
+  }
+
+  fs::path write(const std::string& name, const std::string& text) {
+    const fs::path p = root_ / name;
+    std::ofstream out(p, std::ios::binary | std::ios::trunc);
+    out << text;
+    EXPECT_TRUE(out.good()) << p;
+    return p;
+  }
+  /// A config file `base = "anselmino2015-af"` + body.
+  ConfigRequest based(const std::string& body) {
+    ConfigRequest r;
+    r.file = write("config.toml", "base = \"anselmino2015-af\"\n" + body);
+    return r;
+  }
+  ConfigRequest file_request(const std::string& text) {
+    ConfigRequest r;
+    r.file = write("config.toml", text);
+    return r;
+  }
+
+  /// Expects load_parameters(req) to throw a one-line ConfigError containing every needle.
+  static std::string expect_error(const ConfigRequest& req,
+                                  std::initializer_list<std::string> needles) {
+    try {
+      const Parameters p = load_parameters(req);
+      ADD_FAILURE() << "no ConfigError; loaded preset '" << p.preset << "'";
+      return {};
+    } catch (const ConfigError& e) {
+      const std::string msg = e.what();
+      EXPECT_EQ(msg.find('\n'), std::string::npos) << "multi-line message: " << msg;
+      for (const auto& n : needles)
+        EXPECT_NE(msg.find(n), std::string::npos) << "'" << n << "' not in: " << msg;
+      return msg;
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << "expected ConfigError, got another exception: " << e.what();
+      return {};
+    }
+  }
+
+  fs::path root_;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Defaults, presets and layering
+
+TEST_F(ConfigLoader, EmptyRequestIsTheAfPreset) {
+  const Parameters p = load_parameters(ConfigRequest{});
+  EXPECT_EQ(p.preset, "anselmino2015-af");
+  EXPECT_EQ(parameters_to_toml(p),
+            parameters_to_toml(load_parameters(with_preset("anselmino2015-af"))));
+  EXPECT_EQ(p.rhythm.kind, RhythmKind::af);
+  EXPECT_DOUBLE_EQ(p.rhythm.hr_bpm, 75.0);
+}
+
+TEST_F(ConfigLoader, PresetNamesMatchPresetFiles) {
+  const auto names = preset_names();
+  EXPECT_EQ(names, (std::vector<std::string>{"anselmino2015-af", "nsr", "korakianitis-shi-2006"}));
+  std::set<std::string> files;
+  for (const auto& e : fs::directory_iterator(fs::path(AFSIM_SOURCE_DIR) / "presets"))
+    if (e.path().extension() == ".toml") files.insert(e.path().stem().string());
+  EXPECT_EQ(files, std::set<std::string>(names.begin(), names.end()));
+}
+
+TEST_F(ConfigLoader, EveryPresetLoadsAndValidates) {
+  for (const auto& name : preset_names()) {
+    SCOPED_TRACE(name);
+    Parameters p;
+    ASSERT_NO_THROW(p = load_parameters(with_preset(name)));
+    EXPECT_EQ(p.preset, name);
+    EXPECT_NO_THROW(validate_parameters(p));
+    // The repository file loads as a --config too (same text as the embedded copy).
+    ConfigRequest r;
+    r.file = fs::path(AFSIM_SOURCE_DIR) / "presets" / (name + ".toml");
+    Parameters q;
+    ASSERT_NO_THROW(q = load_parameters(r));
+    EXPECT_EQ(parameters_to_toml(q), parameters_to_toml(p));
+  }
+}
+
+TEST_F(ConfigLoader, AfPresetFileIsComplete) {
+  // anselmino2015-af has no base: it must define every key itself.
+  const std::string text =
+      read_text(fs::path(AFSIM_SOURCE_DIR) / "presets" / "anselmino2015-af.toml");
+  EXPECT_EQ(text.find("\nbase ="), std::string::npos);
+  EXPECT_NO_THROW(load_parameters(file_request(text)));
+}
+
+TEST_F(ConfigLoader, NsrChainResolvesOntoAfPreset) {
+  const Parameters af = load_parameters(with_preset("anselmino2015-af"));
+  const Parameters nsr = load_parameters(with_preset("nsr"));
+  EXPECT_EQ(nsr.preset, "nsr");
+  EXPECT_EQ(nsr.rhythm.kind, RhythmKind::nsr);
+  EXPECT_TRUE(nsr.activation.atria_active);
+  EXPECT_FALSE(af.activation.atria_active);
+
+  // presets/nsr.toml is layered on anselmino2015-af: every key it does not set itself has the
+  // anselmino2015-af value.
+  const auto nsr_file = lines_of(read_text(fs::path(AFSIM_SOURCE_DIR) / "presets" / "nsr.toml"));
+  std::set<std::string> set_by_nsr;
+  for (const auto& [key, i] : toml_keys(nsr_file)) set_by_nsr.insert(key);
+  ASSERT_TRUE(set_by_nsr.count("base"));
+  EXPECT_TRUE(set_by_nsr.count("rhythm.kind"));
+  const auto af_dump = lines_of(parameters_to_toml(af)),
+             nsr_dump = lines_of(parameters_to_toml(nsr));
+  const auto af_keys = toml_keys(af_dump), nsr_keys = toml_keys(nsr_dump);
+  ASSERT_EQ(af_keys.size(), nsr_keys.size());
+  std::size_t inherited = 0;
+  for (std::size_t k = 0; k < af_keys.size(); ++k) {
+    ASSERT_EQ(af_keys[k].first, nsr_keys[k].first);
+    if (set_by_nsr.count(af_keys[k].first)) continue;
+    ++inherited;
+    EXPECT_EQ(nsr_dump[nsr_keys[k].second], af_dump[af_keys[k].second]) << af_keys[k].first;
+  }
+  EXPECT_GT(inherited, 50u);
+}
+
+TEST_F(ConfigLoader, UserFileWithNsrBaseInheritsNsrKeys) {
+  const ConfigRequest r = file_request("base = \"nsr\"\n[rhythm]\nhr_bpm = 90.0\n");
+  const Parameters p = load_parameters(r);
+  const Parameters nsr = load_parameters(with_preset("nsr"));
+  EXPECT_EQ(p.rhythm.kind, RhythmKind::nsr);
+  EXPECT_TRUE(p.activation.atria_active);
+  EXPECT_DOUBLE_EQ(p.rhythm.hr_bpm, 90.0);
+  EXPECT_DOUBLE_EQ(p.rhythm.nsr_cv, nsr.rhythm.nsr_cv);
+  EXPECT_DOUBLE_EQ(p.heart.lv.E_active_mmHg_per_ml, nsr.heart.lv.E_active_mmHg_per_ml);
+  EXPECT_EQ(p.preset, "nsr");
+}
+
+TEST_F(ConfigLoader, UserFileNameOverridesPresetName) {
+  const Parameters p = load_parameters(file_request("base = \"nsr\"\nname = \"patient-7\"\n"));
+  EXPECT_EQ(p.preset, "patient-7");
+  EXPECT_EQ(p.rhythm.kind, RhythmKind::nsr);
+}
+
+TEST_F(ConfigLoader, PresetRequestWithFileWithoutBaseLayersTheFileOnThePreset) {
+  ConfigRequest r = file_request("[rhythm]\nhr_bpm = 80.0\n");
+  r.preset = "nsr";
+  const Parameters p = load_parameters(r);
+  EXPECT_EQ(p.rhythm.kind, RhythmKind::nsr);
+  EXPECT_DOUBLE_EQ(p.rhythm.hr_bpm, 80.0);
+}
+
+TEST_F(ConfigLoader, SetOverridesApplyInOrderAndOverrideTheFile) {
+  ConfigRequest r = based("[rhythm]\nhr_bpm = 100.0\n[heart.lv]\nV0_ml = 7.0\n");
+  EXPECT_DOUBLE_EQ(load_parameters(r).rhythm.hr_bpm, 100.0);
+  r.overrides = {"rhythm.hr_bpm = 80", "rhythm.hr_bpm=90.5", "heart.lv.V0_ml = 3.0"};
+  const Parameters p = load_parameters(r);
+  EXPECT_DOUBLE_EQ(p.rhythm.hr_bpm, 90.5);
+  EXPECT_DOUBLE_EQ(p.heart.lv.V0_ml, 3.0);
+  r.overrides = {"heart.lv.V0_ml = 3.0", "rhythm.hr_bpm=90.5", "rhythm.hr_bpm = 80"};
+  EXPECT_DOUBLE_EQ(load_parameters(r).rhythm.hr_bpm, 80.0);
+  // A later override can repair an earlier invalid one: validation sees the final layer.
+  r.overrides = {"rhythm.hr_bpm = 300", "rhythm.hr_bpm = 60"};
+  EXPECT_DOUBLE_EQ(load_parameters(r).rhythm.hr_bpm, 60.0);
+}
+
+TEST_F(ConfigLoader, SetOverridesAcceptEveryValueType) {
+  const Parameters p = load_parameters(
+      with_overrides({"valves.model = \"dynamic\"", "activation.atria_active = true",
+                      "simulation.beats = 12", "simulation.seed = 42", "rhythm.kind = \"fixed\"",
+                      "systemic.artery.C_ml_per_mmHg = 2", "simulation.closure=\"angle\""}));
+  EXPECT_TRUE(p.activation.atria_active);
+  EXPECT_EQ(p.simulation.beats, 12);
+  EXPECT_EQ(p.simulation.seed, 42u);
+  EXPECT_EQ(p.rhythm.kind, RhythmKind::fixed);
+  EXPECT_DOUBLE_EQ(p.systemic.artery.C_ml_per_mmHg, 2.0);  // integer accepted for a float key
+  EXPECT_EQ(p.simulation.closure, ClosureDefinition::angle);
+}
+
+// ---------------------------------------------------------------------------------------------
+// parameters_to_toml and parameter_keys
+
+TEST_F(ConfigLoader, ParametersToTomlRoundTripsExactly) {
+  for (const auto& name : preset_names()) {
+    SCOPED_TRACE(name);
+    const std::string dump = parameters_to_toml(load_parameters(with_preset(name)));
+    EXPECT_EQ(dump.find("base"), std::string::npos);
+    const Parameters back = load_parameters(file_request(dump));
+    EXPECT_EQ(parameters_to_toml(back), dump);
+    EXPECT_EQ(back.preset, name);
+  }
+}
+
+TEST_F(ConfigLoader, ParametersToTomlRoundTripsAwkwardDoubles) {
+  const Parameters p = load_parameters(with_overrides(
+      {"heart.lv.V0_ml = 0.30000000000000004", "systemic.artery.C_ml_per_mmHg = 1e-300",
+       "contractility.offset_mmHg_per_ml = -123456789.123456789",
+       "rhythm.af_gamma_slope_per_s2 = -9.2e-7", "heart.la.V0_ml = 5e+20",
+       "simulation.seed = 9000000000000000000"}));
+  const std::string dump = parameters_to_toml(p);
+  const Parameters back = load_parameters(file_request(dump));
+  EXPECT_EQ(parameters_to_toml(back), dump);
+  EXPECT_EQ(back.heart.lv.V0_ml, p.heart.lv.V0_ml);
+  EXPECT_EQ(back.systemic.artery.C_ml_per_mmHg, 1e-300);
+  EXPECT_EQ(back.contractility.offset_mmHg_per_ml, p.contractility.offset_mmHg_per_ml);
+  EXPECT_EQ(back.heart.la.V0_ml, 5e20);
+  EXPECT_EQ(back.simulation.seed, 9000000000000000000u);
+}
+
+TEST_F(ConfigLoader, ParameterKeysAreUniqueAndAllDumped) {
+  const auto keys = parameter_keys();
+  ASSERT_FALSE(keys.empty());
+  const std::set<std::string> unique(keys.begin(), keys.end());
+  EXPECT_EQ(unique.size(), keys.size()) << "duplicate configuration key";
+  for (const auto& k : keys) {
+    EXPECT_NE(k.find('.'), std::string::npos) << k;
+    EXPECT_NE(k, "base");
+    EXPECT_NE(k, "name");
+  }
+  for (const char* k : {"heart.lv.E_active_mmHg_per_ml", "systemic.artery.C_ml_per_mmHg",
+                        "valves.aortic.theta_min_deg", "rhythm.hr_bpm", "simulation.beats",
+                        "simulation.closure", "solver.max_steps_per_beat"})
+    EXPECT_TRUE(unique.count(k)) << k;
+}
+
+TEST_F(ConfigLoader, EveryKeyIsRequiredInAConfigWithoutBase) {
+  const auto lines = lines_of(parameters_to_toml(load_parameters(ConfigRequest{})));
+  const auto dumped = toml_keys(lines);
+  std::set<std::string> dumped_set;
+  for (const auto& [k, i] : dumped)
+    if (k != "name") dumped_set.insert(k);
+  const auto keys = parameter_keys();
+  EXPECT_EQ(dumped_set, std::set<std::string>(keys.begin(), keys.end()));
+  for (const auto& [key, index] : dumped) {
+    if (key == "name") continue;
+    SCOPED_TRACE(key);
+    std::string text;
+    for (std::size_t i = 0; i < lines.size(); ++i)
+      if (i != index) text += lines[i] + '\n';
+    expect_error(file_request(text), {"missing key '" + key + "'"});
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Errors
+
+TEST_F(ConfigLoader, UnknownKeySuggestsClosest) {
+  const ConfigRequest r = based("[heart.lv]\nE_activ_mmHg_per_ml = 2.5\n");
+  expect_error(r, {r.file->string() + ":3", "unknown key 'heart.lv.E_activ_mmHg_per_ml'",
+                   "did you mean 'heart.lv.E_active_mmHg_per_ml'?"});
+  expect_error(with_overrides({"rhythm.hr_bmp = 80"}),
+               {"--set", "'rhythm.hr_bmp'", "did you mean 'rhythm.hr_bpm'?"});
+  expect_error(with_overrides({"simulation.beat = 80"}), {"'simulation.beats'"});
+}
+
+TEST_F(ConfigLoader, WrongTypes) {
+  const ConfigRequest r = based("[systemic.artery]\nC_ml_per_mmHg = \"1.6\"\n");
+  expect_error(r, {r.file->string() + ":3", "'systemic.artery.C_ml_per_mmHg'", "must be a number",
+                   "string"});
+  expect_error(with_overrides({"simulation.beats = 10.0"}), {"'simulation.beats'", "integer"});
+  expect_error(with_overrides({"simulation.seed = 1.5"}), {"'simulation.seed'", "integer"});
+  expect_error(with_overrides({"activation.atria_active = \"yes\""}),
+               {"'activation.atria_active'", "true or false"});
+  expect_error(with_overrides({"rhythm.kind = 1"}), {"'rhythm.kind'", "af, nsr, fixed"});
+  expect_error(with_overrides({"rhythm.kind = \"sinus\""}),
+               {"'rhythm.kind'", "\"sinus\"", "af, nsr, fixed"});
+  expect_error(with_overrides({"heart.lv.V0_ml = [1.0, 2.0]"}),
+               {"'heart.lv.V0_ml'", "unsupported type"});
+  expect_error(with_overrides({"heart.lv.V0_ml = 1979-05-27"}),
+               {"'heart.lv.V0_ml'", "unsupported type"});
+  expect_error(file_request("base = 3\n"), {":1", "'base'", "preset name"});
+}
+
+TEST_F(ConfigLoader, ValuesOutOfRange) {
+  const ConfigRequest negc = based("[systemic.artery]\nC_ml_per_mmHg = -1\n");
+  expect_error(negc, {negc.file->string() + ":3", "'systemic.artery.C_ml_per_mmHg' = -1",
+                      "out of range", "> 0 ml/mmHg"});
+  expect_error(with_overrides({"pulmonary.artery.C_ml_per_mmHg = 0"}),
+               {"'pulmonary.artery.C_ml_per_mmHg' = 0", "> 0"});
+  expect_error(with_overrides({"systemic.veins.R_mmHg_s_per_ml = 0"}),
+               {"'systemic.veins.R_mmHg_s_per_ml' = 0", "> 0 mmHg s/ml"});
+  expect_error(with_overrides({"pulmonary.veins.R_mmHg_s_per_ml = -0.006"}),
+               {"'pulmonary.veins.R_mmHg_s_per_ml'", "> 0"});
+  expect_error(with_overrides({"systemic.arterioles_R_mmHg_s_per_ml = -0.5"}),
+               {"'systemic.arterioles_R_mmHg_s_per_ml'", ">= 0"});
+  expect_error(with_overrides({"heart.lv.E_passive_mmHg_per_ml = 0"}),
+               {"'heart.lv.E_passive_mmHg_per_ml'", "> 0 mmHg/ml"});
+  expect_error(with_overrides({"simulation.beats = 0"}), {"'simulation.beats' = 0", "[1, 1e+08]"});
+  expect_error(with_overrides({"simulation.beats = -5"}), {"'simulation.beats' = -5"});
+  expect_error(with_overrides({"simulation.transient_beats = -1"}),
+               {"'simulation.transient_beats'"});
+  expect_error(with_overrides({"simulation.seed = -1"}), {"'simulation.seed' = -1"});
+  expect_error(with_overrides({"rhythm.hr_bpm = 19.9"}), {"'rhythm.hr_bpm'", "[20, 250] bpm"});
+  expect_error(with_overrides({"rhythm.af_cv = 0"}), {"'rhythm.af_cv'", "(0, 1)"});
+  expect_error(with_overrides({"valves.mitral.theta_min_deg = 0"}),
+               {"'valves.mitral.theta_min_deg'"});
+  expect_error(with_overrides({"valves.mitral.theta_max_deg = 90.5"}),
+               {"'valves.mitral.theta_max_deg'"});
+  expect_error(with_overrides({"solver.max_steps_per_beat = 99"}), {"'solver.max_steps_per_beat'"});
+  // Boundaries that are admissible.
+  EXPECT_NO_THROW(load_parameters(with_overrides({"valves.mitral.theta_max_deg = 90.0"})));
+  EXPECT_NO_THROW(load_parameters(with_overrides({"systemic.arterioles_R_mmHg_s_per_ml = 0"})));
+  EXPECT_NO_THROW(load_parameters(with_overrides({"simulation.transient_beats = 0"})));
+  EXPECT_NO_THROW(load_parameters(with_overrides({"simulation.beats = 1"})));
+}
+
+TEST_F(ConfigLoader, NonFiniteValues) {
+  const ConfigRequest r = based("[heart.lv]\nE_active_mmHg_per_ml = nan\n");
+  expect_error(r, {r.file->string() + ":3", "'heart.lv.E_active_mmHg_per_ml' = nan"});
+  expect_error(with_overrides({"systemic.artery.C_ml_per_mmHg = inf"}),
+               {"'systemic.artery.C_ml_per_mmHg' = inf"});
+  expect_error(with_overrides({"systemic.artery.C_ml_per_mmHg = +inf"}),
+               {"'systemic.artery.C_ml_per_mmHg' = inf"});
+  expect_error(with_overrides({"heart.lv.V0_ml = -nan"}), {"'heart.lv.V0_ml'", "nan"});
+  // Keys with an unbounded range still reject non-finite values.
+  expect_error(with_overrides({"contractility.offset_mmHg_per_ml = -inf"}),
+               {"'contractility.offset_mmHg_per_ml' = -inf", "any finite number"});
+  expect_error(with_overrides({"rhythm.af_gamma_slope_per_s2 = nan"}),
+               {"'rhythm.af_gamma_slope_per_s2' = nan"});
+}
+
+TEST_F(ConfigLoader, ThetaMinMustBeBelowThetaMax) {
+  expect_error(based("[valves.aortic]\ntheta_min_deg = 60.0\ntheta_max_deg = 60.0\n"),
+               {"valves.aortic", "theta_min_deg", "theta_max_deg"});
+  expect_error(with_overrides(
+                   {"valves.pulmonary.theta_min_deg = 80", "valves.pulmonary.theta_max_deg = 10"}),
+               {"valves.pulmonary", "theta_min_deg (80", "theta_max_deg (10"});
+}
+
+TEST_F(ConfigLoader, ClosureAngleNeedsDynamicValves) {
+  expect_error(based("[valves]\nmodel = \"ideal\"\n[simulation]\nclosure = \"angle\"\n"),
+               {"simulation.closure", "\"angle\"", "valves.model", "\"dynamic\""});
+  EXPECT_NO_THROW(load_parameters(
+      with_overrides({"valves.model = \"ideal\"", "simulation.closure = \"flow\""})));
+  EXPECT_NO_THROW(load_parameters(
+      with_overrides({"valves.model = \"dynamic\"", "simulation.closure = \"angle\""})));
+}
+
+TEST_F(ConfigLoader, AfHeartRateMustBeInsideTheEmgRange) {
+  for (const char* hr :
+       {"rhythm.hr_bpm = 45", "rhythm.hr_bpm = 49.4", "rhythm.hr_bpm = 161", "rhythm.hr_bpm = 170"})
+    expect_error(with_overrides({hr}), {"rhythm.hr_bpm", "49.4", "160.8", "bpm"});
+  for (const char* hr : {"rhythm.hr_bpm = 50", "rhythm.hr_bpm = 160"})
+    EXPECT_NO_THROW(load_parameters(with_overrides({hr}))) << hr;
+  // Other rhythms are not limited by the EMG law.
+  EXPECT_NO_THROW(load_parameters(with_overrides({"rhythm.kind = \"nsr\"", "rhythm.hr_bpm = 45"})));
+  EXPECT_NO_THROW(
+      load_parameters(with_overrides({"rhythm.kind = \"fixed\"", "rhythm.hr_bpm = 170"})));
+}
+
+TEST_F(ConfigLoader, RefractoryFloorMustBeBelowMeanRr) {
+  expect_error(
+      with_overrides({"rhythm.kind = \"fixed\"", "rhythm.hr_bpm = 250", "rhythm.rr_min_s = 0.3"}),
+      {"rhythm.rr_min_s", "60/hr_bpm"});
+}
+
+TEST_F(ConfigLoader, SyntaxErrorsNameFileAndLine) {
+  const ConfigRequest r = based("[heart.lv]\nV0_ml = 5.0\nE_active_mmHg_per_ml = = 2.5\n");
+  expect_error(r, {r.file->string() + ":4", "TOML syntax error"});
+  const ConfigRequest h = based("[heart.lv\n");
+  expect_error(h, {h.file->string() + ":2", "TOML syntax error"});
+  expect_error(with_overrides({"heart.lv.V0_ml = abc"}),
+               {"--set 'heart.lv.V0_ml = abc'", "TOML syntax error"});
+  expect_error(file_request("base = \"nsr\"\nbase = \"nsr\"\n"), {":2", "TOML syntax error"});
+}
+
+TEST_F(ConfigLoader, SetWithoutEquals) {
+  expect_error(with_overrides({"rhythm.hr_bpm"}), {"--set 'rhythm.hr_bpm'", "KEY=VALUE"});
+  expect_error(with_overrides({"rhythm.hr_bpm 90"}), {"--set 'rhythm.hr_bpm 90'", "KEY=VALUE"});
+}
+
+TEST_F(ConfigLoader, UnknownPreset) {
+  expect_error(with_preset("nosuch"),
+               {"unknown preset 'nosuch'", "anselmino2015-af", "nsr", "korakianitis-shi-2006"});
+  expect_error(file_request("base = \"AF\"\n"), {"unknown preset 'AF'"});
+}
+
+TEST_F(ConfigLoader, MissingKeyWithoutBase) {
+  expect_error(file_request("[heart.lv]\nE_active_mmHg_per_ml = 2.5\n"),
+               {"missing key 'heart.pressure_offset_mmHg'", "base = \"<preset>\""});
+}
+
+TEST_F(ConfigLoader, UnreadableConfigFile) {
+  ConfigRequest r;
+  r.file = root_ / "does-not-exist.toml";
+  expect_error(r, {r.file->string(), "cannot read config file"});
+}
+
+TEST_F(ConfigLoader, DirectoryAsConfigFileIsAReadError) {
+  ConfigRequest r;
+  r.file = root_;
+  expect_error(r, {root_.string(), "cannot read config file"});
+}
+
+// ---------------------------------------------------------------------------------------------
+// examples/*.toml
+
+TEST_F(ConfigLoader, EveryExampleConfigLoads) {
+  const fs::path dir = fs::path(AFSIM_SOURCE_DIR) / "examples";
+  std::set<std::string> seen;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.path().extension() != ".toml") continue;
+    SCOPED_TRACE(e.path().string());
+    seen.insert(e.path().filename().string());
+    ConfigRequest r;
+    r.file = e.path();
+    Parameters p;
+    ASSERT_NO_THROW(p = load_parameters(r));
+    EXPECT_EQ(p.preset, e.path().stem().string()) << "example's name = should match its file";
+    // Loading the resolved dump back gives the same set.
+    const std::string dump = parameters_to_toml(p);
+    EXPECT_EQ(parameters_to_toml(load_parameters(file_request(dump))), dump);
+  }
+  for (const char* f : {"af-75bpm.toml", "nsr-75bpm.toml", "virtual-patient-stiff-lv.toml"})
+    EXPECT_TRUE(seen.count(f)) << f;
+}
+
+TEST_F(ConfigLoader, ExampleConfigsSetWhatTheyDocument) {
+  const fs::path dir = fs::path(AFSIM_SOURCE_DIR) / "examples";
+  const Parameters af_ref = load_parameters(with_preset("anselmino2015-af"));
+  ConfigRequest r;
+  r.file = dir / "af-75bpm.toml";
+  const Parameters af = load_parameters(r);
+  EXPECT_EQ(af.rhythm.kind, RhythmKind::af);
+  EXPECT_DOUBLE_EQ(af.rhythm.hr_bpm, 75.0);
+  EXPECT_FALSE(af.activation.atria_active);
+
+  r.file = dir / "nsr-75bpm.toml";
+  const Parameters nsr = load_parameters(r);
+  EXPECT_EQ(nsr.rhythm.kind, RhythmKind::nsr);
+  EXPECT_DOUBLE_EQ(nsr.rhythm.hr_bpm, 75.0);
+  EXPECT_TRUE(nsr.activation.atria_active);
+
+  r.file = dir / "virtual-patient-stiff-lv.toml";
+  const Parameters stiff = load_parameters(r);
+  EXPECT_EQ(stiff.rhythm.kind, RhythmKind::af);
+  EXPECT_DOUBLE_EQ(stiff.heart.lv.E_passive_mmHg_per_ml,
+                   2.0 * af_ref.heart.lv.E_passive_mmHg_per_ml);
+  EXPECT_DOUBLE_EQ(stiff.heart.lv.E_active_mmHg_per_ml, af_ref.heart.lv.E_active_mmHg_per_ml);
+}
+
+}  // namespace
+}  // namespace afsim
