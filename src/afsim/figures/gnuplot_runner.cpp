@@ -71,9 +71,8 @@ pid_t spawn_script(const fs::path& executable, const ScriptJob& job, std::string
   rc = rc ? rc : ::posix_spawnattr_setsigmask(s.attr(), &none);
   rc = rc ? rc : ::posix_spawnattr_setsigdefault(s.attr(), &defaults);
   rc = rc ? rc
-          : ::posix_spawnattr_setflags(s.attr(),
-                                       static_cast<short>(POSIX_SPAWN_SETSIGMASK |
-                                                          POSIX_SPAWN_SETSIGDEF));
+          : ::posix_spawnattr_setflags(
+                s.attr(), static_cast<short>(POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF));
   if (rc != 0) {
     error = std::string("cannot prepare gnuplot: ") + std::strerror(rc);
     return -1;

@@ -35,9 +35,9 @@ namespace fs = std::filesystem;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kRrBinS = 0.010;         // Fig 1 histogram bin width [s]
-constexpr double kSeriesWindowS = 5.0;    // Figs 2b/3b: first seconds of the trace
-constexpr double kPaperOffsetBpm = 1.5;   // paper markers drawn this far right of the HR
+constexpr double kRrBinS = 0.010;        // Fig 1 histogram bin width [s]
+constexpr double kSeriesWindowS = 5.0;   // Figs 2b/3b: first seconds of the trace
+constexpr double kPaperOffsetBpm = 1.5;  // paper markers drawn this far right of the HR
 constexpr auto kGnuplotTimeout = std::chrono::milliseconds(180'000);
 
 // Colours: one per heart rate (index in the study's list, the same in every figure; Okabe-Ito
@@ -59,10 +59,14 @@ std::string num(double v) {
   return buf;
 }
 
-/// A gnuplot single-quoted string literal ('' is the only escape).
+/// A gnuplot single-quoted string literal ('' is the only escape). A zero-width space is put
+/// between an enhanced-text group and a following space ("P_{lv} afsim"): the SVG terminal
+/// starts a <tspan> there, and some renderers (librsvg) drop a leading space of a <tspan>.
 std::string gp_string(std::string_view s) {
   std::string out = "'";
-  for (char c : s) {
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const char c = s[i];
+    if (c == ' ' && i > 0 && s[i - 1] == '}') out += "\xE2\x80\x8B";  // U+200B
     out += c;
     if (c == '\'') out += '\'';
   }
@@ -145,8 +149,8 @@ std::vector<std::vector<double>> read_csv_columns(
       double v = 0;
       const auto [ptr, ec] = std::from_chars(cell.data(), cell.data() + cell.size(), v);
       if (ec != std::errc() || ptr != cell.data() + cell.size())
-        throw std::runtime_error(label + " line " + std::to_string(line_no) + ": bad " +
-                                 names[c] + " value '" + std::string(cell) + "'");
+        throw std::runtime_error(label + " line " + std::to_string(line_no) + ": bad " + names[c] +
+                                 " value '" + std::string(cell) + "'");
       row[c] = v;
     }
     if (keep && !keep(row)) break;
@@ -168,8 +172,7 @@ struct Canvas {
 struct FigureJob {
   std::string name;
   std::vector<std::pair<std::string, std::string>> data_files;  ///< file name, content
-  std::string script;
-  std::vector<std::string> outputs;  ///< files gnuplot must produce
+  std::string script;  ///< <name>.gp, which writes <name>.png and <name>.svg
 };
 
 std::string script_header(const std::string& name, std::string_view what,
@@ -177,23 +180,29 @@ std::string script_header(const std::string& name, std::string_view what,
   std::ostringstream s;
   s << "# " << name << ".gp: " << what << "\n"
     << "# To restyle, edit this script and re-run `gnuplot " << name
-    << ".gp` inside this directory:\n# it reads its data by relative file name (";
-  for (std::size_t i = 0; i < data_files.size(); ++i) s << (i ? ", " : "") << data_files[i];
-  s << ") and writes " << name << ".png and " << name << ".svg.\n"
+    << ".gp` inside this directory.\n# It reads its data by relative file name:";
+  for (std::size_t i = 0; i < data_files.size(); ++i) s << (i ? ", " : " ") << data_files[i];
+  s << "\n# and writes " << name << ".png and " << name << ".svg.\n"
     << "# Written by afsim (Anselmino et al. 2015, PLoS ONE 10(3): e0119868).\n\n"
     << "set encoding utf8\n";
   return s.str();
 }
 
+std::string size_of(Canvas c) { return std::to_string(c.width) + "," + std::to_string(c.height); }
+
+// Font sizes: pngcairo takes points (13 pt is about 17 px), svg takes pixels, hence the
+// fontscale that makes both outputs look alike.
 std::string png_terminal(const std::string& name, Canvas c) {
-  return "set terminal pngcairo size " + std::to_string(c.width) + "," +
-         std::to_string(c.height) + " enhanced font 'Sans,13' linewidth 1.5\nset output " +
+  return "set terminal pngcairo size " + size_of(c) +
+         " enhanced font 'Sans,13' linewidth 1.5\n"
+         "set output " +
          gp_string(name + ".png") + "\n";
 }
 
 std::string svg_terminal(const std::string& name, Canvas c) {
-  return "set terminal svg size " + std::to_string(c.width) + "," + std::to_string(c.height) +
-         " enhanced font 'Arial,13' linewidth 1.5 background rgb 'white'\nset output " +
+  return "set terminal svg size " + size_of(c) +
+         " enhanced font 'Arial,13' fontscale 1.3 linewidth 1.5 background rgb 'white'\n"
+         "set output " +
          gp_string(name + ".svg") + "\n";
 }
 
@@ -209,7 +218,7 @@ std::string single_plot_script(const std::string& name, std::string_view what,
 const char* kCommonStyle =
     "set border 3 lw 1.2\n"
     "set tics nomirror out scale 0.8\n"
-    "set grid back lc rgb '#d9d9d9' lw 1 dt solid\n"
+    "set grid back lt 1 lc rgb '#dedede' lw 1\n"
     "set key box lc rgb '#bbbbbb' opaque samplen 2.5 spacing 1.15\n";
 
 // ---------------------------------------------------------------------------------------
@@ -231,6 +240,9 @@ RrHistogram histogram(const std::vector<double>& rr, const std::string& label) {
   h.max_s = *std::max_element(rr.begin(), rr.end());
   h.first_bin = static_cast<long>(std::floor(h.min_s / kRrBinS));
   const long last = static_cast<long>(std::floor(h.max_s / kRrBinS));
+  if (last - h.first_bin > 100'000)
+    throw std::runtime_error(label + ": RR_s spans " + num(h.min_s) + " to " + num(h.max_s) +
+                             " s, too wide for a histogram");
   h.counts.assign(static_cast<std::size_t>(last - h.first_bin + 1), 0);
   for (double v : rr) {
     const long k = std::clamp(static_cast<long>(std::floor(v / kRrBinS)), h.first_bin, last);
@@ -241,8 +253,8 @@ RrHistogram histogram(const std::vector<double>& rr, const std::string& label) {
 }
 
 /// The analytic RR density of the study's rhythm at one heart rate; empty for `fixed`.
-std::function<double(double)> rr_density(const RhythmParameters& r, double hr_bpm,
-                                         double& mean_s, double& sd_s) {
+std::function<double(double)> rr_density(const RhythmParameters& r, double hr_bpm, double& mean_s,
+                                         double& sd_s) {
   mean_s = 60.0 / hr_bpm;
   if (r.kind == RhythmKind::af) {
     const EmgDistribution d = EmgDistribution::from_rate_law(
@@ -273,8 +285,8 @@ FigureJob make_fig1(const fs::path& study, const StudyFigureInputs& in) {
   double lo = std::numeric_limits<double>::infinity(), hi = 0;
   for (double hr : hrs) {
     const std::string label = heart_rate_dir_name(hr) + "/beats.csv";
-    const auto cols = read_csv_columns(study / heart_rate_dir_name(hr) / "beats.csv", label,
-                                       {"RR_s"});
+    const auto cols =
+        read_csv_columns(study / heart_rate_dir_name(hr) / "beats.csv", label, {"RR_s"});
     hists.push_back(histogram(cols[0], label));
     double mean = 0, sd = 0;
     try {
@@ -301,9 +313,8 @@ FigureJob make_fig1(const fs::path& study, const StudyFigureInputs& in) {
     h << "# block " << i << ": " << hr_text(hrs[i]) << " bpm, " << g.n << " beats\n";
     const double norm = 1.0 / (static_cast<double>(g.n) * kRrBinS);
     const auto row = [&](long k, long count) {
-      h << num(static_cast<double>(k) * kRrBinS) << ' '
-        << num(static_cast<double>(k + 1) * kRrBinS) << ' ' << count << ' '
-        << num(static_cast<double>(count) * norm) << '\n';
+      h << num(static_cast<double>(k) * kRrBinS) << ' ' << num(static_cast<double>(k + 1) * kRrBinS)
+        << ' ' << count << ' ' << num(static_cast<double>(count) * norm) << '\n';
     };
     row(g.first_bin - 1, 0);
     for (std::size_t b = 0; b < g.counts.size(); ++b)
@@ -313,7 +324,10 @@ FigureJob make_fig1(const fs::path& study, const StudyFigureInputs& in) {
 
   // Analytic density on a common grid.
   std::ostringstream p;
-  const char* law = in.base.rhythm.kind == RhythmKind::af ? "EMG rate law" : "Gaussian";
+  const RhythmKind kind = in.base.rhythm.kind;
+  const char* law = kind == RhythmKind::af    ? "EMG rate law"
+                    : kind == RhythmKind::nsr ? "Gaussian"
+                                              : "none: fixed RR";
   p << "# Fig 1: analytic RR probability density (" << law << ") at each heart rate\n# rr[s]";
   for (double hr : hrs) p << " pdf_" << hr_text(hr) << "bpm[1/s]";
   p << '\n';
@@ -327,7 +341,7 @@ FigureJob make_fig1(const fs::path& study, const StudyFigureInputs& in) {
   job.data_files = {{hist_file, h.str()}, {pdf_file, p.str()}};
 
   const bool analytic = static_cast<bool>(pdfs.front());
-  const std::string law_title = in.base.rhythm.kind == RhythmKind::af ? "EMG" : "Gaussian";
+  const std::string law_title = kind == RhythmKind::af ? "EMG" : "Gaussian";
   std::ostringstream set;
   set << kCommonStyle << "set title " << gp_string("RR distributions") << "\n"
       << "set xlabel 'RR [s]'\nset ylabel 'probability density [1/s]'\n"
@@ -337,12 +351,16 @@ FigureJob make_fig1(const fs::path& study, const StudyFigureInputs& in) {
       << "set style fill transparent solid 0.22 noborder\n";
   std::ostringstream plot;
   plot << "plot \\\n";
+  // Every histogram first, so that no shading covers a density curve.
   for (std::size_t i = 0; i < hrs.size(); ++i) {
     const std::string c = gp_string(hr_colour(i));
-    plot << "  " << gp_string(hist_file) << " index " << i
-         << " using 1:4 with fillsteps lc rgb " << c << " notitle, \\\n"
+    plot << "  " << gp_string(hist_file) << " index " << i << " using 1:4 with fillsteps lc rgb "
+         << c << " notitle, \\\n"
          << "  " << gp_string(hist_file) << " index " << i << " using 1:4 with steps lc rgb " << c
          << " lw 0.6 notitle, \\\n";
+  }
+  for (std::size_t i = 0; i < hrs.size(); ++i) {
+    const std::string c = gp_string(hr_colour(i));
     if (pdfs[i]) {
       plot << "  " << gp_string(pdf_file) << " using 1:" << i + 2 << " with lines lc rgb " << c
            << " lw 2.5 title " << gp_string(hr_text(hrs[i]) + " bpm") << ", \\\n";
@@ -351,8 +369,9 @@ FigureJob make_fig1(const fs::path& study, const StudyFigureInputs& in) {
            << gp_string(hr_text(hrs[i]) + " bpm") << ", \\\n";
     }
   }
-  if (analytic) plot << "  keyentry with lines lc rgb '#333333' lw 2.5 title "
-                     << gp_string("analytic " + law_title + " pdf") << ", \\\n";
+  if (analytic)
+    plot << "  keyentry with lines lc rgb '#333333' lw 2.5 title "
+         << gp_string("analytic " + law_title + " pdf") << ", \\\n";
   plot << "  keyentry with fillsteps lc rgb '#555555' title "
        << gp_string("simulated RR, " + num(kRrBinS * 1000) + " ms bins");
   job.script = single_plot_script(job.name, "Fig 1, RR probability densities at each heart rate",
@@ -367,7 +386,7 @@ struct IndexSeries {
   std::string key;     ///< Table 1 key
   std::string label;   ///< enhanced-text name (P_{lv})
   const char* colour;  ///< afsim colour
-  int point = 7;       ///< filled point type; the paper uses point + 1 (open)
+  int point = 7;       ///< filled point type; the paper uses point - 1, its open twin
 };
 
 const Table1Row& required_row(const Table1& t, const std::string& key) {
@@ -382,7 +401,7 @@ const Table1Row& required_row(const Table1& t, const std::string& key) {
 std::string afsim_dat(const Table1& t, const std::vector<IndexSeries>& series,
                       std::string_view what) {
   std::ostringstream s;
-  s << "# " << what << ": afsim mean and SD over the collected beats (table1.csv)\n# hr[bpm]";
+  s << "# " << what << ": afsim mean and SD per heart rate (the study's table1.csv)\n# hr[bpm]";
   std::vector<const Table1Row*> rows;
   for (const auto& x : series) {
     rows.push_back(&required_row(t, x.key));
@@ -458,8 +477,7 @@ std::string hr_axis(const Table1& t) {
 
 /// Plot clauses: afsim as yerrorlines (filled points), the paper as yerrorbars (open).
 std::string vs_hr_plot(const std::vector<IndexSeries>& series, const std::string& afsim_file,
-                       const std::string& paper_file, bool paper_in_series_colour,
-                       bool titles) {
+                       const std::string& paper_file, bool paper_in_series_colour, bool titles) {
   std::ostringstream p;
   p << "plot \\\n";
   const bool several = series.size() > 1;
@@ -467,8 +485,7 @@ std::string vs_hr_plot(const std::vector<IndexSeries>& series, const std::string
     const auto& x = series[i];
     const std::size_t m = 2 + 2 * i, sd = m + 1;
     p << (i ? ", \\\n" : "") << "  " << gp_string(afsim_file) << " using 1:" << m << ":" << sd
-      << " with yerrorlines lc rgb " << gp_string(x.colour) << " lw 2 pt " << x.point
-      << " ps 1.3 "
+      << " with yerrorlines lc rgb " << gp_string(x.colour) << " lw 2 pt " << x.point << " ps 1.3 "
       << (titles ? "title " + gp_string(several ? x.label + " afsim" : "afsim (mean ± SD)")
                  : "notitle");
   }
@@ -476,8 +493,8 @@ std::string vs_hr_plot(const std::vector<IndexSeries>& series, const std::string
     for (std::size_t i = 0; i < series.size(); ++i) {
       const auto& x = series[i];
       const std::size_t m = 2 + 2 * i, sd = m + 1;
-      const std::string t = several ? x.label + " Anselmino et al. 2015"
-                                    : "Anselmino et al. 2015 (mean ± SD)";
+      const std::string t =
+          several ? x.label + " Anselmino et al. 2015" : "Anselmino et al. 2015 (mean ± SD)";
       p << ", \\\n  " << gp_string(paper_file) << " using ($1+dx):" << m << ":" << sd
         << " with yerrorbars lc rgb " << gp_string(paper_in_series_colour ? x.colour : kPaperColour)
         << " lw 1.5 pt " << x.point - 1 << " ps 1.6 "
@@ -491,6 +508,8 @@ FigureJob make_vs_hr_figure(const std::string& name, std::string_view what,
                             const std::string& title, const std::string& ylabel,
                             const std::vector<IndexSeries>& series, const StudyFigureInputs& in,
                             const std::string& key_position) {
+  // key_position empty: the legend goes below the plot, one column per index (afsim, then
+  // the paper), in a bottom margin made for it (gnuplot's own would overlap the x label).
   if (!in.afsim) throw std::runtime_error("no Table 1 of the study (inputs.afsim is null)");
   FigureJob job;
   job.name = name;
@@ -505,11 +524,21 @@ FigureJob make_vs_hr_figure(const std::string& name, std::string_view what,
   std::ostringstream set;
   set << kCommonStyle << "set title " << gp_string(title) << "\n"
       << hr_axis(*in.afsim) << "set ylabel " << gp_string(ylabel) << "\n"
-      << "set bars small\n"
-      << key_position;
-  job.script = single_plot_script(name, what, files, {}, set.str(),
-                                  vs_hr_plot(series, afile, paper.empty() ? "" : pfile,
-                                             series.size() > 1, true));
+      << "set bars small\n";
+  Canvas canvas;
+  if (key_position.empty()) {
+    const std::size_t rows = paper.empty() ? 1 : series.size();
+    canvas.height = 700;
+    set << "set key outside below center "
+        << (paper.empty() ? "horizontal maxcols " : "vertical maxrows ") << series.size()
+        << " Left reverse width -3 samplen 2.5\nset bmargin " << num(5.5 + 1.3 * double(rows))
+        << "\n";
+  } else {
+    set << key_position;
+  }
+  job.script = single_plot_script(
+      name, what, files, canvas, set.str(),
+      vs_hr_plot(series, afile, paper.empty() ? "" : pfile, series.size() > 1, true));
   return job;
 }
 
@@ -525,8 +554,7 @@ FigureJob make_fig2a(const StudyFigureInputs& in) {
   return make_vs_hr_figure(
       "fig2a_lv_pressure_vs_hr", "Fig 2a, left ventricular pressure versus heart rate",
       "Left ventricular pressure (mean ± SD)",
-      "left ventricular pressure [" + literal(unit_of(in, "P_lv")) + "]", s, in,
-      "set key outside right top vertical Left reverse\n");
+      "left ventricular pressure [" + literal(unit_of(in, "P_lv")) + "]", s, in, "");
 }
 
 FigureJob make_fig3a(const StudyFigureInputs& in) {
@@ -536,8 +564,7 @@ FigureJob make_fig3a(const StudyFigureInputs& in) {
   return make_vs_hr_figure(
       "fig3a_systemic_pressure_vs_hr", "Fig 3a, systemic arterial pressure versus heart rate",
       "Systemic arterial pressure (mean ± SD)",
-      "systemic arterial pressure [" + literal(unit_of(in, "P_sas")) + "]", s, in,
-      "set key outside right top vertical Left reverse\n");
+      "systemic arterial pressure [" + literal(unit_of(in, "P_sas")) + "]", s, in, "");
 }
 
 struct Fig4Panel {
@@ -572,8 +599,8 @@ std::string fig4_key(const StudyFigureInputs& in, const char* key) {
 
 FigureJob make_fig4_single(const StudyFigureInputs& in, const Fig4Panel& panel, char letter) {
   const std::vector<IndexSeries> s = {{panel.key, panel.label, kAfsimColour, 7}};
-  const std::string what = std::string("Fig 4") + letter + ", " + panel.title + " (" +
-                           panel.label + ") versus heart rate";
+  const std::string what = std::string("Fig 4") + letter + ", " + panel.title + " (" + panel.label +
+                           ") versus heart rate";
   std::string title = panel.title;
   title[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(title[0])));
   FigureJob job = make_vs_hr_figure(panel.file, what, "(" + std::string(1, letter) + ") " + title,
@@ -609,14 +636,17 @@ FigureJob make_fig4(const StudyFigureInputs& in) {
     << "set offsets 0, 0, graph 0.08, graph 0.08\n"
     << "set multiplot layout 4,2 title "
     << gp_string("Mechanic and energetic indexes of the left heart (mean ± SD)") << " font ',15'"
-    << " margins 0.09, 0.98, 0.05, 0.94 spacing 0.10, 0.065\n";
+    << " margins 0.105, 0.985, 0.055, 0.94 spacing 0.115, 0.06\n";
   for (std::size_t i = 0; i < kFig4Panels.size(); ++i) {
     const auto& p = kFig4Panels[i];
     const std::string title = p.title;
     const char letter = static_cast<char>('a' + i);
     s << "\n# (" << letter << ") " << p.key << "\n"
       << "set title " << gp_string("(" + std::string(1, letter) + ") " + title) << "\n"
-      << "set ylabel " << gp_string(fig4_ylabel(in, p)) << "\n";
+      << "set ylabel " << gp_string(fig4_ylabel(in, p))
+      << "\n"
+      // x labels only under the last panel of each column
+      << (i + 2 >= kFig4Panels.size() ? "set xlabel 'heart rate [bpm]'\n" : "unset xlabel\n");
     // Columns of the combined files: mean of index i in column 2 + 2 i.
     const std::size_t m = 2 + 2 * i;
     s << "plot " << gp_string(afile) << " using 1:" << m << ":" << m + 1
@@ -631,13 +661,13 @@ FigureJob make_fig4(const StudyFigureInputs& in) {
     << "unset title\nunset xlabel\nunset ylabel\nunset xtics\nunset ytics\nunset border\n"
     << "unset grid\n"
     << "set xrange [0:1]\nset yrange [0:1]\n"
-    << "set key center center Left reverse box lc rgb '#bbbbbb' samplen 3 spacing 1.6 "
+    << "set key center center Left reverse box lc rgb '#bbbbbb' samplen 3 spacing 1.6 width 1 "
        "font ',14'\n"
     << "plot NaN notitle, keyentry with yerrorlines lc rgb " << gp_string(kAfsimColour)
-    << " lw 2 pt 7 ps 1.1 title 'afsim (mean ± SD)'";
+    << " lw 2 pt 7 ps 1.1 title 'afsim'";
   if (!paper.empty())
     s << ", \\\n  keyentry with yerrorbars lc rgb " << gp_string(kPaperColour)
-      << " lw 1.5 pt 6 ps 1.4 title 'Anselmino et al. 2015 (mean ± SD)'";
+      << " lw 1.5 pt 6 ps 1.4 title 'Anselmino et al. 2015'";
   s << "\nunset multiplot\nset output\n}\n";
   job.script = s.str();
   return job;
@@ -645,6 +675,13 @@ FigureJob make_fig4(const StudyFigureInputs& in) {
 
 // ---------------------------------------------------------------------------------------
 // Figs 2b, 3b: representative time series at the first and last heart rate
+
+/// "P_lv_mmHg" -> "P_lv[mmHg]", the naming of the .dat headers.
+std::string column_with_unit(const std::string& column) {
+  const auto cut = column.rfind('_');
+  if (cut == std::string::npos || cut == 0) return column;
+  return column.substr(0, cut) + "[" + column.substr(cut + 1) + "]";
+}
 
 FigureJob make_series_figure(const fs::path& study, const StudyFigureInputs& in,
                              const std::string& name, std::string_view what,
@@ -678,7 +715,7 @@ FigureJob make_series_figure(const fs::path& study, const StudyFigureInputs& in,
   std::ostringstream d;
   d << "# " << what << ": " << column << " of hr_<hr>/trace.csv over the first " << num(window)
     << " s, time from the start of the trace;\n# one block per heart rate (gnuplot `index i`)\n"
-    << "# t[s] " << column << "\n";
+    << "# t[s] " << column_with_unit(column) << "\n";
   for (std::size_t b = 0; b < which.size(); ++b) {
     if (b) d << "\n\n";
     d << "# block " << b << ": " << hr_text(in.hr_bpm[which[b]]) << " bpm\n";
@@ -693,7 +730,7 @@ FigureJob make_series_figure(const fs::path& study, const StudyFigureInputs& in,
       << "set xlabel 't [s]'\nset ylabel " << gp_string(ylabel) << "\n"
       << "set xrange [0:" << num(window) << "]\n"
       << "set offsets 0, 0, graph 0.22, graph 0.03\n"
-      << "set key inside top right horizontal Left reverse\n";
+      << "set key inside top right horizontal Left reverse width 1\n";
   std::ostringstream plot;
   plot << "plot \\\n";
   for (std::size_t b = 0; b < which.size(); ++b)
@@ -712,7 +749,7 @@ class TemporaryDirectory {
  public:
   explicit TemporaryDirectory(fs::path p) : path_(std::move(p)) {}
   ~TemporaryDirectory() {
-    if (!path_.empty() && !std::getenv("DEVKEEP")) {
+    if (!path_.empty()) {
       std::error_code ec;
       fs::remove_all(path_, ec);
     }
@@ -764,8 +801,7 @@ void render_study_figures(const fs::path& study_dir, const StudyFigureInputs& in
   add("fig2b_lv_pressure_series", [&] {
     return make_series_figure(study_dir, in, "fig2b_lv_pressure_series",
                               "Fig 2b, representative left ventricular pressure time series",
-                              "P_lv_mmHg", "Left ventricular pressure",
-                              "P_{lv} [mmHg]");
+                              "P_lv_mmHg", "Left ventricular pressure", "P_{lv} [mmHg]");
   });
   add("fig3a_systemic_pressure_vs_hr", [&] { return make_fig3a(in); });
   add("fig3b_systemic_pressure_series", [&] {

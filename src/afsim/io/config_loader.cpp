@@ -3,6 +3,7 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -259,10 +260,10 @@ struct TomlWriter {
   void number(std::string_view s, std::string_view n, const double& f, std::string_view unit,
               const Range&) {
     begin(s);
-    std::ostringstream v;
-    v.precision(17);
-    v << f;
-    std::string t = v.str();
+    // Shortest text that reads back to the same double (2.42, not 2.4199999999999999).
+    char buf[64];
+    const auto res = std::to_chars(buf, buf + sizeof buf, f);
+    std::string t(buf, res.ptr);
     if (t.find_first_of(".eE") == std::string::npos && t.find("inf") == std::string::npos)
       t += ".0";
     os << n << " = " << t;

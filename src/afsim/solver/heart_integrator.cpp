@@ -22,6 +22,7 @@ constexpr int kRootSasExtremum = 11;
 constexpr int kRootPasExtremum = 12;
 constexpr double kFlowRootOffset_mmHg = 1e-10;
 constexpr double kStopRootOffset_rad = 1e-12;
+constexpr double kExtremumRootOffset = 1e-10;
 // Quadratures: int x dt and int x^2 dt per temporal signal, then int P_lv dV_lv.
 constexpr int kQuadCount = 2 * static_cast<int>(kSignalCount) + 1;
 constexpr int kQuadPdV = 2 * static_cast<int>(kSignalCount);
@@ -106,9 +107,11 @@ struct CvodeCallbacks {
     // the crossing off that band; the time shift is below a microsecond.
     g[kRootAorticDp] = d.dP[static_cast<std::size_t>(ValveId::aortic)] + kFlowRootOffset_mmHg;
     g[kRootMitralDp] = d.dP[static_cast<std::size_t>(ValveId::mitral)] + kFlowRootOffset_mmHg;
-    g[kRootLvExtremum] = d.dP_lv_dt;
-    g[kRootSasExtremum] = d.Q_ao - x[state::Q_sas];
-    g[kRootPasExtremum] = d.Q_po - x[state::Q_pas];
+    // Offsets as above: dP_lv/dt is exactly 0 while both ideal valves are shut and the
+    // ventricle is relaxed.
+    g[kRootLvExtremum] = d.dP_lv_dt + kExtremumRootOffset;
+    g[kRootSasExtremum] = d.Q_ao - x[state::Q_sas] + kExtremumRootOffset;
+    g[kRootPasExtremum] = d.Q_po - x[state::Q_pas] + kExtremumRootOffset;
     return 0;
   }
 
@@ -149,6 +152,9 @@ HeartIntegrator::HeartIntegrator(const Parameters& p)
   if (flag == CV_SUCCESS && p.solver.max_step_s > 0) flag = CVodeSetMaxStep(c.mem, p.solver.max_step_s);
   if (flag == CV_SUCCESS)
     flag = CVodeSetMaxNumSteps(c.mem, static_cast<long>(p.solver.max_steps_per_beat));
+  // A fresh Jacobian at every linear-solver setup: with a stale one the Newton iterate does
+  // not conserve blood volume exactly (drift 2e-8 instead of 1e-13), at no measurable cost.
+  if (flag == CV_SUCCESS) flag = CVodeSetJacEvalFrequency(c.mem, 1);
   if (flag != CV_SUCCESS) fail("CVODE setup failed", flag);
 }
 
@@ -216,6 +222,14 @@ void HeartIntegrator::reinitialise() {
   int flag = CVodeReInit(c.mem, t_, c.y);
   if (flag == CV_SUCCESS) flag = CVodeQuadReInit(c.mem, c.q);
   if (flag != CV_SUCCESS) fail("CVODE re-initialisation failed", flag);
+}
+
+void HeartIntegrator::release_pushed_leaflets() {
+  // Leaflets start held at theta_min; one whose net force already opens it must not wait
+  // for a sign change of that force (it would never come under a steady forward gradient).
+  const Derived d = circ_.derived(t_, y_.data(), drive_);
+  for (std::size_t k = 0; k < kValveCount; ++k)
+    if (leaflets_[k] == LeafletState::at_min && d.accel[k] > 0) leaflets_[k] = LeafletState::free;
 }
 
 LeftHeartSnapshot HeartIntegrator::snapshot(const Derived& d) const {
@@ -356,21 +370,27 @@ void HeartIntegrator::run_beat(const Beat& beat, std::vector<BeatMeasurements>& 
   pending_done_ = false;
   // The right-hand side is continuous across the onset (e = 0 and de/dt = 0 on both sides)
   // unless the previous beat was shorter than its own contraction and relaxation.
+  if (t_ == 0.0) release_pushed_leaflets();
   if (!activation_finished_ || t_ == 0.0) reinitialise();
   activation_finished_ = beat.drive.ventricle.T_vcp_s + beat.drive.ventricle.T_vrp_s <= beat.rr_s;
   CVodeSetStopTime(c.mem, t_end);
 
+  // Sample k of the beat is at onset + k dt (no accumulated rounding), for onset + k dt
+  // < t_end - dt/2, so a beat boundary never gets two samples.
+  std::int64_t k_sample = 0;
   double next_sample = beat.onset_s;
+  const double last_sample = t_end - 0.5 * trace_dt_s;
   while (true) {
     // Samples due now are taken from the current state: CVODE cannot be asked for an
     // output time that is not ahead of its current time.
-    while (trace && next_sample <= t_ + 1e-12 && next_sample < t_end) {
+    while (trace && next_sample <= t_ + 1e-12 && next_sample < last_sample) {
       Derived d;
       State dy{};
       circ_.derivatives(t_, y_.data(), dy.data(), drive_, leaflets_, &d);
       trace->sample(next_sample, y_, d);
-      next_sample += trace_dt_s;
+      next_sample = beat.onset_s + static_cast<double>(++k_sample) * trace_dt_s;
     }
+    if (trace && next_sample >= last_sample) next_sample = t_end;
     const double tout = trace ? std::min(next_sample, t_end) : t_end;
     double tret = t_;
     const int flag = CVode(c.mem, tout, c.y, &tret, CV_NORMAL);

@@ -78,6 +78,7 @@ class HeartIntegrator {
   enum class Ejecting { none, pending, current };
 
   void reinitialise();
+  void release_pushed_leaflets();
   void harvest_statistics();
   void harvest_quadratures();
   void handle_roots();
