@@ -365,7 +365,8 @@ TEST_F(CliOutputs, TraceCsvOnlyWithTraceBeats) {
   const auto onset = column(beats, "onset_s");
   ASSERT_GE(onset.size(), 3u);
   EXPECT_NEAR(t.front(), onset[0], 1e-6);
-  EXPECT_NEAR(t.back(), onset[2], 1.1e-3);
+  // The last sample of a beat is the last onset + k dt below t_end - dt/2.
+  EXPECT_NEAR(t.back(), onset[2], 1.5e-3 + 1e-9);
 }
 
 // ---------------------------------------------------------------------------------------------
