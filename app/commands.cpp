@@ -12,6 +12,7 @@
 #include "afsim/io/config_loader.hpp"
 #include "afsim/io/run_output.hpp"
 #include "afsim/simulation/run.hpp"
+#include "afsim/figures/study_figures.hpp"
 #include "afsim/study/fidelity.hpp"
 #include "afsim/study/rate_study.hpp"
 #include "afsim/version.hpp"
@@ -225,6 +226,8 @@ struct StudyCommand {
     // The study is AF unless the user asks otherwise.
     if (!model.rhythm && !model.config) model.rhythm = "af";
     const Parameters base = model.resolve();
+    if (!no_figures && trace_beats == 0)
+      throw ConfigError("--trace-beats 0 leaves figures 2b and 3b without data: add --no-figures");
     const std::filesystem::path dir(out);
     const auto created = prepare_output_directory(dir);
     try {
@@ -239,6 +242,8 @@ struct StudyCommand {
       const StudyResult r = run_rate_study(
           req, [&](std::size_t i, std::int64_t done, std::int64_t) { display.update(i, done); });
       display.finish();
+      // Figures first (they read the per-heart-rate files): if they fail, no table is written.
+      if (!no_figures) render_study_figures(dir, {hrs, base, &r.table, &reference_table1()});
       write_outputs(dir, base, r);
       if (!quiet) {
         const FidelityReport f = compare_with_reference(r.table, reference_table1());
@@ -341,6 +346,7 @@ void add_study_command(CLI::App& app) {
   cmd->add_option("--trace-beats", st->trace_beats, "trace.csv beats per heart rate")
       ->check(CLI::Range(std::int64_t{0}, std::int64_t{10000}));
   cmd->add_flag("--quiet", st->quiet, "No progress display and no summary");
+  cmd->add_flag("--no-figures", st->no_figures, "Do not render the figures (gnuplot)");
   cmd->callback([st] { afsim_command_exit_code = guarded([&] { return st->execute(); }); });
 }
 
