@@ -4,21 +4,11 @@
 
 #include <atomic>
 #include <fstream>
-#include <mutex>
-#include <set>
 #include <system_error>
 
 namespace afsim {
 
 namespace {
-std::mutex& registry_mutex() {
-  static std::mutex m;
-  return m;
-}
-std::set<std::filesystem::path>& registry() {
-  static std::set<std::filesystem::path> r;
-  return r;
-}
 std::atomic<unsigned> counter{0};
 }  // namespace
 
@@ -26,10 +16,6 @@ AtomicFile::AtomicFile(std::filesystem::path target) : target_(std::move(target)
   tmp_ = target_.parent_path() /
          ("." + target_.filename().string() + ".tmp-" + std::to_string(::getpid()) + "-" +
           std::to_string(counter.fetch_add(1)));
-  {
-    std::lock_guard lock(registry_mutex());
-    registry().insert(tmp_);
-  }
   out_.open(tmp_, std::ios::binary | std::ios::trunc);
   if (!out_) throw OutputError(target_.string() + ": cannot create output file");
 }
@@ -40,8 +26,6 @@ AtomicFile::~AtomicFile() {
     std::error_code ec;
     std::filesystem::remove(tmp_, ec);
   }
-  std::lock_guard lock(registry_mutex());
-  registry().erase(tmp_);
 }
 
 void AtomicFile::commit() {
@@ -94,14 +78,6 @@ void remove_empty_directories(const std::vector<std::filesystem::path>& dirs) no
     std::error_code ec;
     if (std::filesystem::is_directory(d, ec) && std::filesystem::is_empty(d, ec))
       std::filesystem::remove(d, ec);
-  }
-}
-
-void remove_registered_temporaries() noexcept {
-  std::lock_guard lock(registry_mutex());
-  for (const auto& p : registry()) {
-    std::error_code ec;
-    std::filesystem::remove(p, ec);
   }
 }
 

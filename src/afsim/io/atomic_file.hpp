@@ -44,7 +44,4 @@ std::vector<std::filesystem::path> prepare_output_directory(const std::filesyste
 /// Removes the given directories, deepest first, as long as they are empty.
 void remove_empty_directories(const std::vector<std::filesystem::path>& dirs) noexcept;
 
-/// Removes every temporary file still registered (used by the signal handler's caller).
-void remove_registered_temporaries() noexcept;
-
 }  // namespace afsim

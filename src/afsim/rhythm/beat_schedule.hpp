@@ -30,7 +30,7 @@ class BeatSchedule {
   BeatSchedule(const Parameters& p, std::unique_ptr<RrGenerator> rr);
   /// The next beat, starting where the previous one ended (the first starts at t = 0).
   Beat next();
-  /// Overrides the RR of all following beats (e.g. a constant-RR warm-up), nullptr to stop.
+  /// Overrides the RR of all following beats (e.g. a constant-RR warm-up); 0 stops it.
   void set_override_rr_s(double rr_s) { override_rr_s_ = rr_s; }
   const RrGenerator& generator() const { return *rr_; }
 

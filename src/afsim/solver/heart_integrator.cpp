@@ -250,17 +250,6 @@ void HeartIntegrator::handle_roots() {
   ++stats_.events;
   if (CVodeGetRootInfo(c.mem, c.roots.data()) != CV_SUCCESS) fail("CVODE root info failed", 0);
   const auto& r = c.roots;
-  if (std::getenv("AFSIM_DEBUG_ROOTS")) {
-    long ns = 0; double hl = 0; int q = 0; CVodeGetNumSteps(c.mem, &ns); CVodeGetLastStep(c.mem, &hl); CVodeGetLastOrder(c.mem, &q);
-    fprintf(stderr, "nst=%ld h=%.3g q=%d ", ns, hl, q);
-    fprintf(stderr, "root t=%.9f:", t_);
-    for (int v : r) fprintf(stderr, " %d", v);
-    fprintf(stderr, " leaflets %d%d%d%d\n", int(leaflets_[0]), int(leaflets_[1]), int(leaflets_[2]), int(leaflets_[3]));
-    std::array<double, kRootCount> g{};
-    CvodeCallbacks::roots(t_, c.y, g.data(), this);
-    for (double v : g) fprintf(stderr, " %.3g", v);
-    fprintf(stderr, "\n");
-  }
   Derived d = circ_.derived(t_, y_.data(), drive_);
   const bool by_angle = params_.simulation.closure == ClosureDefinition::angle;
 
