@@ -50,6 +50,9 @@ inline constexpr ChoiceTable<ContractilityModulation, 3> kModulations = {{
     {"absolute", ContractilityModulation::absolute}}};
 inline constexpr ChoiceTable<ClosureDefinition, 2> kClosures = {{{"flow", ClosureDefinition::flow},
                                                              {"angle", ClosureDefinition::angle}}};
+inline constexpr ChoiceTable<JacobianMethod, 2> kJacobianMethods = {
+    {{"analytic", JacobianMethod::analytic},
+     {"difference_quotient", JacobianMethod::difference_quotient}}};
 inline constexpr ChoiceTable<EndDiastolePairing, 2> kEndDiastolePairings = {
     {{"following", EndDiastolePairing::following}, {"preceding", EndDiastolePairing::preceding}}};
 
@@ -148,6 +151,7 @@ void visit_parameters(P& p, V&& v) {
   v.number("solver", "max_step_s", p.solver.max_step_s, "s", Range::closed(0, 10));
   v.integer("solver", "max_steps_per_beat", p.solver.max_steps_per_beat, "1",
             Range::closed(100, 1e9));
+  v.choice("solver", "jacobian", p.solver.jacobian, kJacobianMethods);
 
   v.integer("simulation", "beats", p.simulation.beats, "1", Range::closed(1, 1e8));
   v.integer("simulation", "transient_beats", p.simulation.transient_beats, "1",

@@ -1,13 +1,16 @@
 #include "afsim/model/circulation.hpp"
 
+#include <algorithm>
+#include <utility>
+
 namespace afsim {
 
 const std::array<std::string_view, kStateCount>& state_names() {
   static const std::array<std::string_view, kStateCount> names = {
-      "V_la_ml",       "V_lv_ml",       "V_ra_ml",       "V_rv_ml",       "P_sas_mmHg",
-      "Q_sas_mlps",    "P_sat_mmHg",    "Q_sat_mlps",    "P_svn_mmHg",    "P_pas_mmHg",
-      "Q_pas_mlps",    "P_pat_mmHg",    "Q_pat_mlps",    "P_pvn_mmHg",    "theta_mi_rad",
-      "theta_ao_rad",  "theta_ti_rad",  "theta_po_rad",  "omega_mi_radps", "omega_ao_radps",
+      "V_la_ml",        "V_lv_ml",       "V_ra_ml",      "V_rv_ml",        "P_sas_mmHg",
+      "Q_sas_mlps",     "P_sat_mmHg",    "Q_sat_mlps",   "P_svn_mmHg",     "P_pas_mmHg",
+      "Q_pas_mlps",     "P_pat_mmHg",    "Q_pat_mlps",   "P_pvn_mmHg",     "theta_mi_rad",
+      "theta_ao_rad",   "theta_ti_rad",  "theta_po_rad", "omega_mi_radps", "omega_ao_radps",
       "omega_ti_radps", "omega_po_radps"};
   return names;
 }
@@ -24,10 +27,11 @@ Circulation::Circulation(const Parameters& p)
       ra_(Chamber::from(p.heart.ra, p.heart.pressure_offset_mmHg)),
       rv_(Chamber::from(p.heart.rv, p.heart.pressure_offset_mmHg)),
       atria_active_(p.activation.atria_active),
-      valves_{Valve::from(p.valves.mitral, p.valves.model, p.valves.sqrt_regularisation_dP_mmHg),
-              Valve::from(p.valves.aortic, p.valves.model, p.valves.sqrt_regularisation_dP_mmHg),
-              Valve::from(p.valves.tricuspid, p.valves.model, p.valves.sqrt_regularisation_dP_mmHg),
-              Valve::from(p.valves.pulmonary, p.valves.model, p.valves.sqrt_regularisation_dP_mmHg)},
+      valves_{
+          Valve::from(p.valves.mitral, p.valves.model, p.valves.sqrt_regularisation_dP_mmHg),
+          Valve::from(p.valves.aortic, p.valves.model, p.valves.sqrt_regularisation_dP_mmHg),
+          Valve::from(p.valves.tricuspid, p.valves.model, p.valves.sqrt_regularisation_dP_mmHg),
+          Valve::from(p.valves.pulmonary, p.valves.model, p.valves.sqrt_regularisation_dP_mmHg)},
       sas_(rlc(p.systemic.sinus)),
       sat_(rlc(p.systemic.artery,
                p.systemic.arterioles_R_mmHg_s_per_ml + p.systemic.capillaries_R_mmHg_s_per_ml)),
@@ -100,6 +104,96 @@ void Circulation::derivatives(double t_s, const double* y, double* dy, const Bea
     dy[s::omega_mi + k] = moving ? d.accel[k] : 0.0;
   }
   if (out) *out = d;
+}
+
+std::array<double, 4> Circulation::elastances(double t_s, const BeatDrive& drive) const {
+  const Activation ev = ventricular_activation(drive.ventricle, t_s);
+  Activation ea{};
+  if (atria_active_) {
+    const Activation a1 = atrial_activation(drive.atrial_previous, t_s);
+    const Activation a2 = atrial_activation(drive.atrial_current, t_s);
+    ea = {a1.e + a2.e, a1.de_dt_per_s + a2.de_dt_per_s};
+  }
+  Chamber lv = lv_;
+  lv.E_active_mmHg_per_ml = drive.E_lv_active_mmHg_per_ml;
+  return {la_.elastance_mmHg_per_ml(ea), lv.elastance_mmHg_per_ml(ev),
+          ra_.elastance_mmHg_per_ml(ea), rv_.elastance_mmHg_per_ml(ev)};
+}
+
+void Circulation::jacobian(double t_s, const double* y, double* J, const BeatDrive& drive,
+                           const std::array<LeafletState, kValveCount>& leaflets) const {
+  namespace s = state;
+  constexpr std::size_t n = kStateCount;
+  std::fill(J, J + n * n, 0.0);
+  auto at = [J](std::size_t i, std::size_t j) -> double& { return J[i * n + j]; };
+  const Derived d = derived(t_s, y, drive);
+  const auto E = elastances(t_s, drive);  // dP_chamber / dV_chamber
+
+  // Each valve flow depends on one upstream and one downstream pressure; each pressure is a
+  // chamber (state V, slope E) or a vessel (state P, slope 1).
+  struct Port {
+    std::size_t state;
+    double slope;
+  };
+  const std::array<std::pair<Port, Port>, kValveCount> ports = {{
+      {{s::V_la, E[0]}, {s::V_lv, E[1]}},
+      {{s::V_lv, E[1]}, {s::P_sas, 1.0}},
+      {{s::V_ra, E[2]}, {s::V_rv, E[3]}},
+      {{s::V_rv, E[3]}, {s::P_pas, 1.0}},
+  }};
+  // Rows that valve flow k enters with sign +1 (inflow) or -1 (outflow), scaled.
+  const std::array<std::array<std::pair<std::size_t, double>, 2>, kValveCount> uses = {{
+      {{{s::V_la, -1.0}, {s::V_lv, 1.0}}},
+      {{{s::V_lv, -1.0}, {s::P_sas, 1.0 / sas_.C_ml_per_mmHg}}},
+      {{{s::V_ra, -1.0}, {s::V_rv, 1.0}}},
+      {{{s::V_rv, -1.0}, {s::P_pas, 1.0 / pas_.C_ml_per_mmHg}}},
+  }};
+  const std::array<double, kValveCount> Q = {d.Q_mi, d.Q_ao, d.Q_ti, d.Q_po};
+  for (std::size_t k = 0; k < kValveCount; ++k) {
+    const Valve& v = valves_[k];
+    const double theta = y[s::theta_mi + k];
+    const Valve::FlowSlopes q = v.flow_slopes(theta, d.dP[k]);
+    const auto& [up, down] = ports[k];
+    for (const auto& [row, w] : uses[k]) {
+      at(row, up.state) += w * q.dQ_ddP * up.slope;
+      at(row, down.state) -= w * q.dQ_ddP * down.slope;
+      if (!v.ideal) at(row, s::theta_mi + k) += w * q.dQ_dtheta;
+    }
+    if (v.ideal || leaflets[k] != LeafletState::free) continue;
+    const Valve::AccelerationSlopes a = v.acceleration_slopes(theta, d.dP[k], Q[k], q);
+    at(s::theta_mi + k, s::omega_mi + k) = 1.0;
+    at(s::omega_mi + k, up.state) += a.da_ddP * up.slope;
+    at(s::omega_mi + k, down.state) -= a.da_ddP * down.slope;
+    at(s::omega_mi + k, s::theta_mi + k) += a.da_dtheta;
+    at(s::omega_mi + k, s::omega_mi + k) += a.da_domega;
+  }
+
+  // Venous return into the atria: Q_svn = (P_svn - P_ra)/R, Q_pvn = (P_pvn - P_la)/R.
+  const double gs = 1.0 / svn_.R_mmHg_s_per_ml, gp = 1.0 / pvn_.R_mmHg_s_per_ml;
+  at(s::V_ra, s::P_svn) += gs;
+  at(s::V_ra, s::V_ra) -= gs * E[2];
+  at(s::P_svn, s::P_svn) -= gs / svn_.C_ml_per_mmHg;
+  at(s::P_svn, s::V_ra) += gs * E[2] / svn_.C_ml_per_mmHg;
+  at(s::V_la, s::P_pvn) += gp;
+  at(s::V_la, s::V_la) -= gp * E[0];
+  at(s::P_pvn, s::P_pvn) -= gp / pvn_.C_ml_per_mmHg;
+  at(s::P_pvn, s::V_la) += gp * E[0] / pvn_.C_ml_per_mmHg;
+
+  // R-L-C segments (linear).
+  auto rlc_rows = [&](const RlcSegment& seg, std::size_t P, std::size_t Qs, std::size_t Pdown) {
+    at(P, Qs) -= 1.0 / seg.C_ml_per_mmHg;  // C dP/dt = Q_in - Q
+    at(Qs, P) += 1.0 / seg.L_mmHg_s2_per_ml;
+    at(Qs, Pdown) -= 1.0 / seg.L_mmHg_s2_per_ml;
+    at(Qs, Qs) -= seg.R_mmHg_s_per_ml / seg.L_mmHg_s2_per_ml;
+  };
+  rlc_rows(sas_, s::P_sas, s::Q_sas, s::P_sat);
+  at(s::P_sat, s::Q_sas) += 1.0 / sat_.C_ml_per_mmHg;
+  rlc_rows(sat_, s::P_sat, s::Q_sat, s::P_svn);
+  at(s::P_svn, s::Q_sat) += 1.0 / svn_.C_ml_per_mmHg;
+  rlc_rows(pas_, s::P_pas, s::Q_pas, s::P_pat);
+  at(s::P_pat, s::Q_pas) += 1.0 / pat_.C_ml_per_mmHg;
+  rlc_rows(pat_, s::P_pat, s::Q_pat, s::P_pvn);
+  at(s::P_pvn, s::Q_pat) += 1.0 / pvn_.C_ml_per_mmHg;
 }
 
 State Circulation::initial_state() const {

@@ -63,6 +63,9 @@ class Circulation {
   void derivatives(double t_s, const double* y, double* dydt, const BeatDrive& drive,
                    const std::array<LeafletState, kValveCount>& leaflets,
                    Derived* d = nullptr) const;
+  /// Analytic Jacobian J[i * kStateCount + j] = d(dy_i/dt)/dy_j (row-major), same inputs.
+  void jacobian(double t_s, const double* y, double* J, const BeatDrive& drive,
+                const std::array<LeafletState, kValveCount>& leaflets) const;
   /// Algebraic quantities only (pressures, flows, valve forces).
   Derived derived(double t_s, const double* y, const BeatDrive& drive) const;
 
@@ -76,6 +79,8 @@ class Circulation {
   double C_pas() const { return pas_.C_ml_per_mmHg; }
 
  private:
+  /// Chamber elastances E(t) [mmHg/ml] at t for the drive (la, lv, ra, rv).
+  std::array<double, 4> elastances(double t_s, const BeatDrive& drive) const;
   Chamber la_, lv_, ra_, rv_;
   bool atria_active_;
   std::array<Valve, kValveCount> valves_;

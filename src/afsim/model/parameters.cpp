@@ -19,5 +19,6 @@ const char* to_string(RhythmKind v) { return name_of(v, kRhythmKinds); }
 const char* to_string(ContractilityModulation v) { return name_of(v, kModulations); }
 const char* to_string(ClosureDefinition v) { return name_of(v, kClosures); }
 const char* to_string(EndDiastolePairing v) { return name_of(v, kEndDiastolePairings); }
+const char* to_string(JacobianMethod v) { return name_of(v, kJacobianMethods); }
 
 }  // namespace afsim

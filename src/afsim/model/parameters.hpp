@@ -56,6 +56,7 @@ enum class RhythmKind { af, nsr, fixed };
 enum class ContractilityModulation { none, mean_preserving, absolute };
 enum class ClosureDefinition { flow, angle };
 enum class EndDiastolePairing { following, preceding };
+enum class JacobianMethod { analytic, difference_quotient };
 
 struct HeartParameters {
   ChamberParameters la, lv, ra, rv;
@@ -108,6 +109,7 @@ struct SolverParameters {
   double atol = 0;               ///< absolute tolerance, scaled per state (see solver)
   double max_step_s = 0;         ///< 0: unlimited
   std::int64_t max_steps_per_beat = 0;
+  JacobianMethod jacobian = JacobianMethod::analytic;
 };
 
 struct SimulationParameters {
@@ -138,5 +140,6 @@ const char* to_string(RhythmKind);
 const char* to_string(ContractilityModulation);
 const char* to_string(ClosureDefinition);
 const char* to_string(EndDiastolePairing);
+const char* to_string(JacobianMethod);
 
 }  // namespace afsim

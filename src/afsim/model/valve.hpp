@@ -31,7 +31,7 @@ struct Valve {
   double theta_min_rad = 0, theta_max_rad = 0;
   double inv_ar_norm = 0;  ///< 1 / (1 - cos theta_max)^2
   bool ideal = false;
-  double delta_mmHg = 0;       ///< regularisation half-width of sqrt near dP = 0
+  double delta_mmHg = 0;  ///< regularisation half-width of sqrt near dP = 0
   double sqrt_delta = 0;
 
   static Valve from(const ValveParameters& p, ValveModel model, double delta_mmHg) {
@@ -63,6 +63,50 @@ struct Valve {
     if (a >= delta_mmHg) return dP_mmHg >= 0 ? std::sqrt(a) : -std::sqrt(a);
     const double u = dP_mmHg / delta_mmHg;
     return sqrt_delta * u * (5.0 - u * u) * 0.25;
+  }
+
+  /// d/d(dP) of signed_sqrt.
+  double signed_sqrt_slope(double dP_mmHg) const {
+    const double a = std::fabs(dP_mmHg);
+    if (a >= delta_mmHg) return 0.5 / std::sqrt(a);
+    const double u = dP_mmHg / delta_mmHg;
+    return sqrt_delta * (5.0 - 3.0 * u * u) * 0.25 / delta_mmHg;
+  }
+
+  /// d AR / d theta.
+  double area_ratio_slope(double theta_rad) const {
+    return 2.0 * (1.0 - std::cos(theta_rad)) * std::sin(theta_rad) * inv_ar_norm;
+  }
+
+  /// Partial derivatives of the flow: dQ/d(dP) and dQ/dtheta.
+  struct FlowSlopes {
+    double dQ_ddP = 0;
+    double dQ_dtheta = 0;
+  };
+  FlowSlopes flow_slopes(double theta_rad, double dP_mmHg) const {
+    if (ideal) return {dP_mmHg > 0 ? CQ * signed_sqrt_slope(dP_mmHg) : 0.0, 0.0};
+    return {CQ * area_ratio(theta_rad) * signed_sqrt_slope(dP_mmHg),
+            CQ * area_ratio_slope(theta_rad) * signed_sqrt(dP_mmHg)};
+  }
+
+  /// Partial derivatives of the free-leaflet acceleration with respect to dP, theta and omega,
+  /// given the flow Q(theta, dP) and its slopes.
+  struct AccelerationSlopes {
+    double da_ddP = 0, da_dtheta = 0, da_domega = 0;
+  };
+  AccelerationSlopes acceleration_slopes(double theta_rad, double dP_mmHg, double Q_ml_per_s,
+                                         const FlowSlopes& q) const {
+    const double c = std::cos(theta_rad), sn = std::sin(theta_rad);
+    AccelerationSlopes a;
+    a.da_domega = -Kf;
+    a.da_ddP = Kp * c + Kb * c * q.dQ_ddP;
+    a.da_dtheta = -Kp * dP_mmHg * sn + Kb * (q.dQ_dtheta * c - Q_ml_per_s * sn);
+    if (Q_ml_per_s > 0) {
+      const double s2 = std::sin(2.0 * theta_rad), c2 = std::cos(2.0 * theta_rad);
+      a.da_ddP -= Kv * s2 * q.dQ_ddP;
+      a.da_dtheta -= Kv * (q.dQ_dtheta * s2 + 2.0 * Q_ml_per_s * c2);
+    }
+    return a;
   }
 
   double flow_ml_per_s(double theta_rad, double dP_mmHg) const {

@@ -115,6 +115,18 @@ struct CvodeCallbacks {
     return 0;
   }
 
+  static int jacobian(sunrealtype t, N_Vector y, N_Vector, SUNMatrix J, void* ud, N_Vector,
+                      N_Vector, N_Vector) {
+    auto* self = static_cast<HeartIntegrator*>(ud);
+    std::array<double, kStateCount * kStateCount> rowmajor;
+    self->circ_.jacobian(t, N_VGetArrayPointer(y), rowmajor.data(), self->drive_, self->leaflets_);
+    for (std::size_t j = 0; j < kStateCount; ++j) {
+      double* col = SUNDenseMatrix_Column(J, static_cast<sunindextype>(j));
+      for (std::size_t i = 0; i < kStateCount; ++i) col[i] = rowmajor[i * kStateCount + j];
+    }
+    return 0;
+  }
+
   /// Keeps CVODE's last message for the error report instead of printing it.
   static void record_error(int, const char* module, const char* function, char* msg, void* ud) {
     static_cast<HeartIntegrator*>(ud)->last_cvode_message_ =
@@ -147,6 +159,8 @@ HeartIntegrator::HeartIntegrator(const Parameters& p)
                        static_cast<sunindextype>(kStateCount), c.ctx);
   c.LS = SUNLinSol_Dense(c.y, c.A, c.ctx);
   if (flag == CV_SUCCESS) flag = CVodeSetLinearSolver(c.mem, c.LS, c.A);
+  if (flag == CV_SUCCESS && p.solver.jacobian == JacobianMethod::analytic)
+    flag = CVodeSetJacFn(c.mem, &CvodeCallbacks::jacobian);
   if (flag == CV_SUCCESS) flag = CVodeQuadInit(c.mem, &CvodeCallbacks::quad, c.q);
   if (flag == CV_SUCCESS) flag = CVodeRootInit(c.mem, kRootCount, &CvodeCallbacks::roots);
   if (flag == CV_SUCCESS && p.solver.max_step_s > 0) flag = CVodeSetMaxStep(c.mem, p.solver.max_step_s);

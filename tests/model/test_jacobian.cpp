@@ -1,0 +1,96 @@
+// The analytic Jacobian of the circulation against central finite differences of the RHS.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "afsim/io/config_loader.hpp"
+#include "afsim/model/circulation.hpp"
+#include "afsim/rhythm/beat_schedule.hpp"
+
+namespace afsim {
+namespace {
+
+struct Case {
+  const char* name;
+  std::vector<std::string> overrides;
+};
+
+/// Max over entries of |J_a - J_fd| / (|J_fd| + scale_i), with a row scale so that tiny
+/// entries next to large ones in the same row do not dominate.
+double compare(const Circulation& c, double t, State y, const BeatDrive& drive,
+               const std::array<LeafletState, kValveCount>& lf, std::size_t* worst_i = nullptr,
+               std::size_t* worst_j = nullptr) {
+  constexpr std::size_t n = kStateCount;
+  std::vector<double> J(n * n);
+  c.jacobian(t, y.data(), J.data(), drive, lf);
+  double worst = 0;
+  std::vector<double> rowmax(n, 0.0);
+  std::vector<double> fd(n * n);
+  for (std::size_t j = 0; j < n; ++j) {
+    const double h = 1e-6 * std::fmax(1.0, std::fabs(y[j]));
+    State yp = y, ym = y, fp{}, fm{};
+    yp[j] += h;
+    ym[j] -= h;
+    c.derivatives(t, yp.data(), fp.data(), drive, lf);
+    c.derivatives(t, ym.data(), fm.data(), drive, lf);
+    for (std::size_t i = 0; i < n; ++i) {
+      fd[i * n + j] = (fp[i] - fm[i]) / (2 * h);
+      rowmax[i] = std::fmax(rowmax[i], std::fabs(fd[i * n + j]));
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = 0; j < n; ++j) {
+      const double e = std::fabs(J[i * n + j] - fd[i * n + j]) /
+                       (1e-6 * rowmax[i] + 1e-9 + std::fabs(fd[i * n + j]));
+      if (e > worst) {
+        worst = e;
+        if (worst_i) *worst_i = i;
+        if (worst_j) *worst_j = j;
+      }
+    }
+  return worst;
+}
+
+TEST(AnalyticJacobian, MatchesFiniteDifferencesAlongARun) {
+  // States sampled along a real AF and NSR run, with the leaflet states of that moment,
+  // cover open, closing and closed valves and the whole activation cycle.
+  const std::vector<Case> cases = {
+      {"af", {}}, {"nsr", {"rhythm.kind = \"nsr\"", "activation.atria_active = true"}}};
+  for (const auto& cs : cases) {
+    ConfigRequest req;
+    req.preset = "anselmino2015-af";
+    req.overrides = cs.overrides;
+    const Parameters p = load_parameters(req);
+    const Circulation c(p);
+    BeatSchedule sched(p, make_rr_generator(p.rhythm, 3, 0));
+    Beat b = sched.next();
+    State y = c.initial_state();
+    using L = LeafletState;
+    const std::array<std::array<L, kValveCount>, 3> configs = {{
+        {L::free, L::free, L::free, L::free},
+        {L::at_min, L::free, L::at_min, L::free},     // systole: AV valves held shut
+        {L::at_max, L::at_min, L::at_max, L::at_min}  // diastole
+    }};
+    for (const auto& lf : configs)
+      // Perturbed states away from the non-smooth points (|dP| = delta and the stops).
+      for (int k = 0; k < 40; ++k) {
+        const double t = b.onset_s + b.rr_s * (k + 0.5) / 40.0;
+        State yk = y;
+        yk[state::V_lv] = 60 + 2.0 * k;
+        yk[state::P_sas] = 80 + 0.5 * k;
+        yk[state::theta_ao] = 0.2 + 0.025 * k;
+        yk[state::theta_mi] = 1.2 - 0.025 * k;
+        yk[state::theta_ti] = 0.5;
+        yk[state::theta_po] = 0.9;
+        yk[state::omega_ao] = 3.0 - 0.1 * k;
+        std::size_t wi = 0, wj = 0;
+        const double e = compare(c, t, yk, b.drive, lf, &wi, &wj);
+        EXPECT_LT(e, 1e-4) << cs.name << " sample " << k << " worst (" << state_names()[wi] << ", "
+                           << state_names()[wj] << ")";
+      }
+  }
+}
+
+}  // namespace
+}  // namespace afsim
