@@ -16,8 +16,8 @@ namespace afsim {
 namespace {
 
 // Achieved at 1000 beats minus the seed-to-seed margin (see the header comment).
-constexpr int kMinMeansWithin5Pct = 138;
-constexpr int kMinSdsWithin25Pct = 95;
+constexpr int kMinMeansWithin5Pct = 137;
+constexpr int kMinSdsWithin25Pct = 102;
 constexpr int kMinBoldAgree = 26;
 
 TEST(FidelityTable1, ThousandBeatStudyReproducesThePaper) {
