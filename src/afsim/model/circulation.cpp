@@ -42,18 +42,23 @@ Circulation::Circulation(const Parameters& p)
       pvn_{p.pulmonary.veins.R_mmHg_s_per_ml, p.pulmonary.veins.C_ml_per_mmHg},
       initial_(p.initial) {}
 
-Derived Circulation::derived(double t_s, const double* y, const BeatDrive& drive) const {
-  namespace s = state;
-  Derived d;
-  const Activation ev = ventricular_activation(drive.ventricle, t_s);
-  Activation ea{};
+Circulation::Activations Circulation::activations(double t_s, const BeatDrive& drive) const {
+  Activations a;
+  a.ventricle = ventricular_activation(drive.ventricle, t_s);
   if (atria_active_) {
     const Activation a1 = atrial_activation(drive.atrial_previous, t_s);
     const Activation a2 = atrial_activation(drive.atrial_current, t_s);
-    ea = {a1.e + a2.e, a1.de_dt_per_s + a2.de_dt_per_s};
+    a.atria = {a1.e + a2.e, a1.de_dt_per_s + a2.de_dt_per_s};
   }
-  Chamber lv = lv_;
-  lv.E_active_mmHg_per_ml = drive.E_lv_active_mmHg_per_ml;
+  a.lv = lv_;
+  a.lv.E_active_mmHg_per_ml = drive.E_lv_active_mmHg_per_ml;
+  return a;
+}
+
+Derived Circulation::derived(double t_s, const double* y, const BeatDrive& drive) const {
+  namespace s = state;
+  Derived d;
+  const auto [ev, ea, lv] = activations(t_s, drive);
 
   d.P_la = la_.pressure_mmHg(y[s::V_la], ea);
   d.P_lv = lv.pressure_mmHg(y[s::V_lv], ev);
@@ -107,15 +112,7 @@ void Circulation::derivatives(double t_s, const double* y, double* dy, const Bea
 }
 
 std::array<double, 4> Circulation::elastances(double t_s, const BeatDrive& drive) const {
-  const Activation ev = ventricular_activation(drive.ventricle, t_s);
-  Activation ea{};
-  if (atria_active_) {
-    const Activation a1 = atrial_activation(drive.atrial_previous, t_s);
-    const Activation a2 = atrial_activation(drive.atrial_current, t_s);
-    ea = {a1.e + a2.e, a1.de_dt_per_s + a2.de_dt_per_s};
-  }
-  Chamber lv = lv_;
-  lv.E_active_mmHg_per_ml = drive.E_lv_active_mmHg_per_ml;
+  const auto [ev, ea, lv] = activations(t_s, drive);
   return {la_.elastance_mmHg_per_ml(ea), lv.elastance_mmHg_per_ml(ev),
           ra_.elastance_mmHg_per_ml(ea), rv_.elastance_mmHg_per_ml(ev)};
 }

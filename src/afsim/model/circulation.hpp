@@ -79,6 +79,11 @@ class Circulation {
   double C_pas() const { return pas_.C_ml_per_mmHg; }
 
  private:
+  struct Activations {
+    Activation ventricle, atria;
+    Chamber lv;  ///< the LV with this beat's E_active
+  };
+  Activations activations(double t_s, const BeatDrive& drive) const;
   /// Chamber elastances E(t) [mmHg/ml] at t for the drive (la, lv, ra, rv).
   std::array<double, 4> elastances(double t_s, const BeatDrive& drive) const;
   Chamber la_, lv_, ra_, rv_;

@@ -238,6 +238,21 @@ void HeartIntegrator::reinitialise() {
   if (flag != CV_SUCCESS) fail("CVODE re-initialisation failed", flag);
 }
 
+void HeartIntegrator::record_aortic_closure(const Derived& d) {
+  // The closure ends the ejection in progress, which may belong to the pending beat.
+  BeatMeasurements* m = ejecting_ == Ejecting::current   ? &current_
+                        : ejecting_ == Ejecting::pending ? &pending_
+                                                         : nullptr;
+  if (!m) return;
+  m->end_systole = snapshot(d);
+  m->has_end_systole = true;
+}
+
+void HeartIntegrator::record_mitral_closure(const Derived& d) {
+  last_mitral_closure_ = snapshot(d);
+  has_mitral_closure_ = true;
+}
+
 void HeartIntegrator::release_pushed_leaflets() {
   // Leaflets start held at theta_min; one whose net force already opens it must not wait
   // for a sign change of that force (it would never come under a steady forward gradient).
@@ -298,19 +313,10 @@ void HeartIntegrator::handle_roots() {
                                       v.flow_ml_per_s(y_[state::theta_mi + k], d.dP[k]));
       const bool held = (s == LeafletState::at_min) ? a <= 0 : a >= 0;
       if (by_angle && s == LeafletState::at_min) {
-        if (k == static_cast<std::size_t>(ValveId::aortic)) {
-          d = circ_.derived(t_, y_.data(), drive_);
-          if (ejecting_ == Ejecting::current) {
-            current_.end_systole = snapshot(d);
-            current_.has_end_systole = true;
-          } else if (ejecting_ == Ejecting::pending) {
-            pending_.end_systole = snapshot(d);
-            pending_.has_end_systole = true;
-          }
-        } else if (k == static_cast<std::size_t>(ValveId::mitral)) {
-          last_mitral_closure_ = snapshot(circ_.derived(t_, y_.data(), drive_));
-          has_mitral_closure_ = true;
-        }
+        if (k == static_cast<std::size_t>(ValveId::aortic))
+          record_aortic_closure(circ_.derived(t_, y_.data(), drive_));
+        else if (k == static_cast<std::size_t>(ValveId::mitral))
+          record_mitral_closure(circ_.derived(t_, y_.data(), drive_));
       }
       if (!held) s = LeafletState::free;
     }
@@ -331,18 +337,9 @@ void HeartIntegrator::handle_roots() {
     if (ejecting_ == Ejecting::pending) pending_done_ = true;
     ejecting_ = Ejecting::current;
   } else if (ao < 0 && !by_angle) {
-    if (ejecting_ == Ejecting::current) {
-      current_.end_systole = snapshot(d);
-      current_.has_end_systole = true;
-    } else if (ejecting_ == Ejecting::pending) {
-      pending_.end_systole = snapshot(d);
-      pending_.has_end_systole = true;
-    }
+    record_aortic_closure(d);
   }
-  if (r[kRootMitralDp] < 0 && !by_angle) {
-    last_mitral_closure_ = snapshot(d);
-    has_mitral_closure_ = true;
-  }
+  if (r[kRootMitralDp] < 0 && !by_angle) record_mitral_closure(d);
   if (r[kRootLvExtremum] != 0 || r[kRootSasExtremum] != 0 || r[kRootPasExtremum] != 0)
     update_extrema(current_, d);
 

@@ -79,6 +79,8 @@ class HeartIntegrator {
 
   void reinitialise();
   void release_pushed_leaflets();
+  void record_aortic_closure(const Derived& d);
+  void record_mitral_closure(const Derived& d);
   void harvest_statistics();
   void harvest_quadratures();
   void handle_roots();
