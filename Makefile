@@ -30,12 +30,15 @@ test-fast: build
 
 ## Unit tests under AddressSanitizer + UndefinedBehaviorSanitizer.
 sanitize: deps
-	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DAFSIM_SANITIZE=ON -DAFSIM_BUILD_BENCH=OFF
+	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Sanitize -DCMAKE_CXX_FLAGS_SANITIZE="-O1 -g1" \
+	  -DAFSIM_SANITIZE=ON -DAFSIM_BUILD_BENCH=OFF
 	cmake --build build-asan -j $(JOBS)
 	cd build-asan && ctest --output-on-failure -j $(JOBS) -LE fidelity
 
+## Whole-run benchmark against the tight-tolerance and RK4 baselines (see BENCHMARKS.md).
 bench: build
-	$(BUILD)/afsim bench
+	cmake --build $(BUILD) -j $(JOBS) --target afsim_bench bench_model
+	$(BUILD)/bench/afsim_bench
 
 format:
 	clang-format -i $$(git ls-files '*.cpp' '*.hpp')

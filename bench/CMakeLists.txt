@@ -1,7 +1,11 @@
-# Google Benchmark microbenchmarks (see BENCHMARKS.md once written).
+# Google Benchmark microbenchmarks, one executable per bench_*.cpp (see BENCHMARKS.md).
 file(GLOB AFSIM_BENCH_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp")
 foreach(src IN LISTS AFSIM_BENCH_SOURCES)
   get_filename_component(name "${src}" NAME_WE)
   add_executable(${name} "${src}")
   target_link_libraries(${name} PRIVATE afsim_core benchmark::benchmark)
 endforeach()
+
+# Whole-run benchmark (BENCHMARKS.md): its own program, with the RK4 speed baseline.
+add_executable(afsim_bench afsim_bench.cpp rk4_baseline.cpp)
+target_link_libraries(afsim_bench PRIVATE afsim_core CLI11::CLI11)
