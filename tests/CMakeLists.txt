@@ -9,6 +9,7 @@ foreach(src IN LISTS AFSIM_TEST_SOURCES)
   get_filename_component(label "${dir}" NAME)
   add_executable(${name} "${src}")
   target_link_libraries(${name} PRIVATE afsim_core GTest::gtest GTest::gtest_main)
+  target_include_directories(${name} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
   target_compile_definitions(${name} PRIVATE
     AFSIM_BINARY="$<TARGET_FILE:afsim>"
     AFSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -4,6 +4,8 @@
 // create it). Run failures (exit 1) and interruptions (exit 130) must leave no output either.
 #include <fcntl.h>
 #include <gtest/gtest.h>
+
+#include "support/temp_dir_fixture.hpp"
 #include <spawn.h>
 #include <sys/types.h>
 #include <sys/wait.h>
@@ -138,19 +140,8 @@ std::string single_line(const std::string& err, const std::string& what) {
   return line;
 }
 
-class CliBadInput : public ::testing::Test {
+class CliBadInput : public afsim::testing_support::TempDirFixture {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    root_ = fs::path(::testing::TempDir()) / ("afsim-test-" + std::to_string(::getpid()) + "-" +
-                                              info->test_suite_name() + "-" + info->name());
-    fs::remove_all(root_);
-    fs::create_directories(root_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(root_, ec);
-  }
 
   /// Writes a config file made of `base = "anselmino2015-af"` and `body`; returns its path.
   fs::path based_config(const std::string& name, const std::string& body) {
@@ -196,7 +187,6 @@ class CliBadInput : public ::testing::Test {
     return first;
   }
 
-  fs::path root_;
 };
 
 constexpr const char* kShort[] = {"--beats", "2", "--transient", "0", "--quiet"};

@@ -3,6 +3,8 @@
 // round trip of every preset, the help texts, and replacement of old outputs only on success.
 #include <fcntl.h>
 #include <gtest/gtest.h>
+
+#include "support/temp_dir_fixture.hpp"
 #include <spawn.h>
 #include <sys/types.h>
 #include <sys/wait.h>
@@ -177,19 +179,8 @@ std::vector<double> column(const Csv& csv, const std::string& name) {
   return out;
 }
 
-class CliOutputs : public ::testing::Test {
+class CliOutputs : public afsim::testing_support::TempDirFixture {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    root_ = fs::path(::testing::TempDir()) / ("afsim-test-" + std::to_string(::getpid()) + "-" +
-                                              info->test_suite_name() + "-" + info->name());
-    fs::remove_all(root_);
-    fs::create_directories(root_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(root_, ec);
-  }
 
   /// `afsim run --beats 30 --transient 10 --seed <seed> --out <root>/<name> [extra]`.
   fs::path run_ok(const std::string& name, const std::string& seed,
@@ -203,7 +194,6 @@ class CliOutputs : public ::testing::Test {
     return out;
   }
 
-  fs::path root_;
   RunResult last_;
 };
 

@@ -3,6 +3,8 @@
 // key), the parameters_to_toml round trip, the key list, the shipped presets and the example
 // configs in examples/.
 #include <gtest/gtest.h>
+
+#include "support/temp_dir_fixture.hpp"
 #include <unistd.h>
 
 #include <algorithm>
@@ -66,19 +68,8 @@ ConfigRequest with_preset(const std::string& name) {
   return r;
 }
 
-class ConfigLoader : public ::testing::Test {
+class ConfigLoader : public testing_support::TempDirFixture {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    root_ = fs::path(::testing::TempDir()) / ("afsim-test-" + std::to_string(::getpid()) + "-" +
-                                              info->test_suite_name() + "-" + info->name());
-    fs::remove_all(root_);
-    fs::create_directories(root_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(root_, ec);
-  }
 
   fs::path write(const std::string& name, const std::string& text) {
     const fs::path p = root_ / name;
@@ -118,7 +109,6 @@ class ConfigLoader : public ::testing::Test {
     }
   }
 
-  fs::path root_;
 };
 
 // ---------------------------------------------------------------------------------------------
