@@ -1,27 +1,26 @@
 #include "commands.hpp"
 
+#include <unistd.h>
+
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <mutex>
 #include <optional>
+#include <thread>
 
+#include "afsim/figures/study_figures.hpp"
 #include "afsim/io/atomic_file.hpp"
 #include "afsim/io/config_loader.hpp"
 #include "afsim/io/run_output.hpp"
 #include "afsim/simulation/run.hpp"
-#include "afsim/figures/study_figures.hpp"
 #include "afsim/study/fidelity.hpp"
 #include "afsim/study/rate_study.hpp"
 #include "afsim/version.hpp"
-
-#include <unistd.h>
-
-#include <chrono>
-#include <mutex>
-#include <thread>
 
 int afsim_command_exit_code = 0;
 
@@ -176,7 +175,10 @@ struct RunCommand {
 class StudyProgressDisplay {
  public:
   StudyProgressDisplay(std::vector<double> hrs, std::int64_t beats, bool enabled)
-      : hrs_(std::move(hrs)), done_(hrs_.size(), 0), beats_(beats), enabled_(enabled),
+      : hrs_(std::move(hrs)),
+        done_(hrs_.size(), 0),
+        beats_(beats),
+        enabled_(enabled),
         t0_(std::chrono::steady_clock::now()) {}
   void update(std::size_t i, std::int64_t done) {
     if (!enabled_) return;
@@ -248,8 +250,8 @@ struct StudyCommand {
       if (!quiet) {
         const FidelityReport f = compare_with_reference(r.table, reference_table1());
         std::cout << "afsim study: " << hrs.size() << " heart rates x " << base.simulation.beats
-                  << " beats in " << std::fixed << std::setprecision(1) << r.wall_seconds
-                  << " s (" << threads << " threads) -> " << dir.string() << "\n"
+                  << " beats in " << std::fixed << std::setprecision(1) << r.wall_seconds << " s ("
+                  << threads << " threads) -> " << dir.string() << "\n"
                   << "fidelity vs Anselmino et al. 2015: " << f.summary_line() << '\n';
       }
     } catch (...) {
@@ -285,14 +287,10 @@ struct StudyCommand {
     j["heart_rates_bpm"] = hrs;
     j["threads"] = threads;
     j["wall_seconds"] = r.wall_seconds;
-    j["fidelity"] = {{"summary", f.summary_line()},
-                     {"means_ok", f.means_ok},
-                     {"means_total", f.means_total},
-                     {"sds_ok", f.sds_ok},
-                     {"sds_total", f.sds_total},
-                     {"trends_ok", f.trends_ok},
-                     {"trends_total", f.trends_total},
-                     {"bold_ok", f.bold_ok},
+    j["fidelity"] = {{"summary", f.summary_line()},    {"means_ok", f.means_ok},
+                     {"means_total", f.means_total},   {"sds_ok", f.sds_ok},
+                     {"sds_total", f.sds_total},       {"trends_ok", f.trends_ok},
+                     {"trends_total", f.trends_total}, {"bold_ok", f.bold_ok},
                      {"bold_total", f.bold_total}};
     nlohmann::json table = nlohmann::json::object();
     for (const auto& row : r.table.rows) {
@@ -362,13 +360,13 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--trace-dt", cmd_state->trace_dt_s, "Trace sampling interval [s]")
       ->check(CLI::Range(1e-6, 0.1));
   cmd->add_flag("--quiet", cmd_state->quiet, "Do not print the summary table");
-  cmd->callback([cmd_state] { afsim_command_exit_code = guarded([&] { return cmd_state->execute(); }); });
+  cmd->callback(
+      [cmd_state] { afsim_command_exit_code = guarded([&] { return cmd_state->execute(); }); });
 }
 
 void add_params_command(CLI::App& app) {
   auto model = std::make_shared<ModelOptions>();
-  CLI::App* cmd =
-      app.add_subcommand("params", "Print the fully resolved parameter set as TOML");
+  CLI::App* cmd = app.add_subcommand("params", "Print the fully resolved parameter set as TOML");
   model->add_to(cmd);
   cmd->callback([model] {
     afsim_command_exit_code = guarded([&] {

@@ -1,7 +1,6 @@
 #pragma once
 // Sub-commands of the afsim command-line program. Each returns a process exit code.
 #include <CLI/CLI.hpp>
-
 #include <atomic>
 
 namespace afsim::app {

@@ -4,8 +4,6 @@
 // create it). Run failures (exit 1) and interruptions (exit 130) must leave no output either.
 #include <fcntl.h>
 #include <gtest/gtest.h>
-
-#include "support/temp_dir_fixture.hpp"
 #include <spawn.h>
 #include <sys/types.h>
 #include <sys/wait.h>
@@ -23,6 +21,8 @@
 #include <string>
 #include <thread>
 #include <vector>
+
+#include "support/temp_dir_fixture.hpp"
 
 extern char** environ;
 
@@ -142,7 +142,6 @@ std::string single_line(const std::string& err, const std::string& what) {
 
 class CliBadInput : public afsim::testing_support::TempDirFixture {
  protected:
-
   /// Writes a config file made of `base = "anselmino2015-af"` and `body`; returns its path.
   fs::path based_config(const std::string& name, const std::string& body) {
     const fs::path p = root_ / name;
@@ -186,7 +185,6 @@ class CliBadInput : public afsim::testing_support::TempDirFixture {
     fs::remove_all(parent);
     return first;
   }
-
 };
 
 constexpr const char* kShort[] = {"--beats", "2", "--transient", "0", "--quiet"};

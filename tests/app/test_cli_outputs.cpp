@@ -3,8 +3,6 @@
 // round trip of every preset, the help texts, and replacement of old outputs only on success.
 #include <fcntl.h>
 #include <gtest/gtest.h>
-
-#include "support/temp_dir_fixture.hpp"
 #include <spawn.h>
 #include <sys/types.h>
 #include <sys/wait.h>
@@ -24,6 +22,7 @@
 #include <vector>
 
 #include "afsim/version.hpp"
+#include "support/temp_dir_fixture.hpp"
 
 extern char** environ;
 
@@ -181,7 +180,6 @@ std::vector<double> column(const Csv& csv, const std::string& name) {
 
 class CliOutputs : public afsim::testing_support::TempDirFixture {
  protected:
-
   /// `afsim run --beats 30 --transient 10 --seed <seed> --out <root>/<name> [extra]`.
   fs::path run_ok(const std::string& name, const std::string& seed,
                   std::vector<std::string> extra = {"--quiet"}) {

@@ -3,8 +3,6 @@
 // key), the parameters_to_toml round trip, the key list, the shipped presets and the example
 // configs in examples/.
 #include <gtest/gtest.h>
-
-#include "support/temp_dir_fixture.hpp"
 #include <unistd.h>
 
 #include <algorithm>
@@ -20,6 +18,7 @@
 
 #include "afsim/io/config_loader.hpp"
 #include "afsim/model/parameters.hpp"
+#include "support/temp_dir_fixture.hpp"
 
 namespace afsim {
 namespace {
@@ -70,7 +69,6 @@ ConfigRequest with_preset(const std::string& name) {
 
 class ConfigLoader : public testing_support::TempDirFixture {
  protected:
-
   fs::path write(const std::string& name, const std::string& text) {
     const fs::path p = root_ / name;
     std::ofstream out(p, std::ios::binary | std::ios::trunc);
@@ -108,7 +106,6 @@ class ConfigLoader : public testing_support::TempDirFixture {
       return {};
     }
   }
-
 };
 
 // ---------------------------------------------------------------------------------------------

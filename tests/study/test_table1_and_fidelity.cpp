@@ -50,8 +50,9 @@ TEST(Table1Csv, RoundTripsThroughTheSameReader) {
     EXPECT_DOUBLE_EQ(back.rows[i].max_var_pct, ref.rows[i].max_var_pct);
   }
   // The header is byte-identical to the reference file's.
-  const std::string hdr = "key,unit,mean_50,sd_50,mean_70,sd_70,mean_90,sd_90,mean_110,sd_110,"
-                          "mean_130,sd_130,max_var_pct\n";
+  const std::string hdr =
+      "key,unit,mean_50,sd_50,mean_70,sd_70,mean_90,sd_90,mean_110,sd_110,"
+      "mean_130,sd_130,max_var_pct\n";
   EXPECT_NE(text.find(hdr), std::string::npos);
   EXPECT_NE(std::string(embedded::reference_table1_csv()).find(hdr), std::string::npos);
 }
@@ -164,7 +165,8 @@ TEST(StudyCommand, Table1BytesIdenticalForOneAndTwoThreads) {
   ASSERT_EQ(run(" study --beats 15 --transient 5 --hr 90 --quiet --seed 11 --out " +
                 (dir / "alone").string()),
             0);
-  EXPECT_EQ(slurp(dir / "alone" / "hr_90" / "beats.csv"), slurp(dir / "t1" / "hr_90" / "beats.csv"));
+  EXPECT_EQ(slurp(dir / "alone" / "hr_90" / "beats.csv"),
+            slurp(dir / "t1" / "hr_90" / "beats.csv"));
   std::filesystem::remove_all(dir);
 }
 
@@ -176,9 +178,11 @@ TEST(StudyCommand, FailingHeartRateLeavesNoTable) {
   EXPECT_FALSE(std::filesystem::exists(dir));
   // A solver failure at one heart rate: nothing of the study is committed.
   // (at most 100 steps of 1 us per solver call cannot reach the next event: CV_TOO_MUCH_WORK)
-  EXPECT_EQ(run(" study --beats 5 --transient 0 --hr 50,130 --quiet --set solver.max_steps_per_beat=100"
-                " --set solver.max_step_s=1e-6 --out " + dir.string()),
-            1);
+  EXPECT_EQ(
+      run(" study --beats 5 --transient 0 --hr 50,130 --quiet --set solver.max_steps_per_beat=100"
+          " --set solver.max_step_s=1e-6 --out " +
+          dir.string()),
+      1);
   EXPECT_FALSE(std::filesystem::exists(dir / "table1.csv"));
   EXPECT_FALSE(std::filesystem::exists(dir / "hr_50" / "beats.csv"));
   std::filesystem::remove_all(dir);

@@ -4,8 +4,8 @@
 
 namespace afsim {
 
-double potential_energy_mmHg_ml(double P_es_mmHg, double V_es_ml, double P_ed_mmHg,
-                                double V_ed_ml, double V0_ml) {
+double potential_energy_mmHg_ml(double P_es_mmHg, double V_es_ml, double P_ed_mmHg, double V_ed_ml,
+                                double V0_ml) {
   return P_es_mmHg * (V_es_ml - V0_ml) / 2.0 - P_ed_mmHg * (V_ed_ml - V0_ml) / 4.0;
 }
 
@@ -49,8 +49,8 @@ BeatIndexes compute_beat_indexes(const BeatMeasurements& m, double V0_lv_ml) {
     set(Index::SV, sv);
     set(Index::EF, sv / ed.V_lv_ml * 100.0);
     set(Index::CO, sv * hr_bpm / 1000.0);
-    const double pe = potential_energy_mmHg_ml(es.P_lv_mmHg, es.V_lv_ml, ed.P_lv_mmHg,
-                                               ed.V_lv_ml, V0_lv_ml);
+    const double pe =
+        potential_energy_mmHg_ml(es.P_lv_mmHg, es.V_lv_ml, ed.P_lv_mmHg, ed.V_lv_ml, V0_lv_ml);
     const double pva = pe + sw_mmHg_ml;
     set(Index::PVA_min, pva * kJoulePerMmHgMl * hr_bpm);
     set(Index::SW_PVA, sw_mmHg_ml / pva * 100.0);

@@ -43,7 +43,7 @@ struct BeatMeasurements {
   double P_lv_max_mmHg = 0, P_lv_min_mmHg = 0;
   double P_sas_max_mmHg = 0, P_sas_min_mmHg = 0;
   double P_pas_max_mmHg = 0, P_pas_min_mmHg = 0;
-  double integral_P_lv_dV_mmHg_ml = 0;  ///< int P_lv dV_lv over the beat
+  double integral_P_lv_dV_mmHg_ml = 0;             ///< int P_lv dV_lv over the beat
   std::array<double, kSignalCount> integral_x{};   ///< int x dt over the beat
   std::array<double, kSignalCount> integral_x2{};  ///< int x^2 dt over the beat
 };
@@ -55,7 +55,7 @@ using BeatIndexes = std::array<double, kIndexCount>;
 BeatIndexes compute_beat_indexes(const BeatMeasurements& m, double V0_lv_ml);
 
 /// Elastic potential energy PE [mmHg ml] of the PVA model (SPEC 7.1).
-double potential_energy_mmHg_ml(double P_es_mmHg, double V_es_ml, double P_ed_mmHg,
-                                double V_ed_ml, double V0_ml);
+double potential_energy_mmHg_ml(double P_es_mmHg, double V_es_ml, double P_ed_mmHg, double V_ed_ml,
+                                double V0_ml);
 
 }  // namespace afsim

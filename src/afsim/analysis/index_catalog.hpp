@@ -13,9 +13,35 @@ namespace afsim {
 enum class IndexKind { temporal, per_beat };
 
 enum class Index : std::size_t {
-  P_la, P_laes, P_laed, V_la, V_laes, V_laed, P_lv, P_lves, P_lved, P_lv_max, P_lv_min,
-  V_lv, V_lves, V_lved, P_sas, P_sas_dias, P_sas_syst, P_pas, P_pas_dias, P_pas_syst,
-  P_pvn, SV, EF, SW, CO, RPP, TTI_min, PVA_min, SW_PVA,
+  P_la,
+  P_laes,
+  P_laed,
+  V_la,
+  V_laes,
+  V_laed,
+  P_lv,
+  P_lves,
+  P_lved,
+  P_lv_max,
+  P_lv_min,
+  V_lv,
+  V_lves,
+  V_lved,
+  P_sas,
+  P_sas_dias,
+  P_sas_syst,
+  P_pas,
+  P_pas_dias,
+  P_pas_syst,
+  P_pvn,
+  SV,
+  EF,
+  SW,
+  CO,
+  RPP,
+  TTI_min,
+  PVA_min,
+  SW_PVA,
 };
 inline constexpr std::size_t kIndexCount = 29;
 

@@ -16,10 +16,10 @@
 namespace afsim {
 
 struct StudyFigureInputs {
-  std::vector<double> hr_bpm;   ///< heart rates of the study, ascending as run
-  Parameters base;              ///< rhythm parameters for the analytic EMG pdf of Fig 1
-  const Table1* afsim = nullptr;   ///< the study's Table 1
-  const Table1* paper = nullptr;   ///< reference Table 1 (values overlaid in Fig 4)
+  std::vector<double> hr_bpm;     ///< heart rates of the study, ascending as run
+  Parameters base;                ///< rhythm parameters for the analytic EMG pdf of Fig 1
+  const Table1* afsim = nullptr;  ///< the study's Table 1
+  const Table1* paper = nullptr;  ///< reference Table 1 (values overlaid in Fig 4)
 };
 
 /// Renders every figure; throws std::runtime_error naming the figure (or "gnuplot not

@@ -31,10 +31,14 @@ struct Value {
   }
   std::string type_name() const {
     switch (v.index()) {
-      case 0: return "a float";
-      case 1: return "an integer";
-      case 2: return "a boolean";
-      default: return "a string";
+      case 0:
+        return "a float";
+      case 1:
+        return "an integer";
+      case 2:
+        return "a boolean";
+      default:
+        return "a string";
     }
   }
 };
@@ -48,7 +52,8 @@ std::string origin_of(const toml::node& n, const std::string& source) {
 void flatten(const toml::table& t, const std::string& prefix, const std::string& source,
              FlatConfig& out) {
   for (auto&& [k, node] : t) {
-    const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+    const std::string key =
+        prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
     if (const auto* sub = node.as_table()) {
       flatten(*sub, key, source, out);
       continue;
@@ -185,8 +190,8 @@ struct Loader {
     }
     f = x;
   }
-  void integer(std::string_view sec, std::string_view name, std::int64_t& f,
-               std::string_view unit, const Range& r) {
+  void integer(std::string_view sec, std::string_view name, std::int64_t& f, std::string_view unit,
+               const Range& r) {
     const std::string key = dotted(sec, name);
     const Value& v = get(key);
     if (!std::holds_alternative<std::int64_t>(v.v))
@@ -360,7 +365,8 @@ Parameters load_parameters(const ConfigRequest& req) {
                         "'?)");
   }
   visit_parameters(p, loader);
-  if (auto it = cfg.find("name"); it != cfg.end() && std::holds_alternative<std::string>(it->second.v))
+  if (auto it = cfg.find("name");
+      it != cfg.end() && std::holds_alternative<std::string>(it->second.v))
     p.preset = std::get<std::string>(it->second.v);
   else
     p.preset = base.value_or(file_name);
@@ -390,8 +396,8 @@ void validate_parameters(const Parameters& p) {
         "leaflet angle)");
   const double mean_rr = 60.0 / p.rhythm.hr_bpm;
   if (p.rhythm.kind == RhythmKind::af) {
-    const auto [lo, hi] = emg_admissible_hr_range_bpm(p.rhythm.af_cv, p.rhythm.af_gamma_slope_per_s2,
-                                                      p.rhythm.af_gamma_intercept_per_s);
+    const auto [lo, hi] = emg_admissible_hr_range_bpm(
+        p.rhythm.af_cv, p.rhythm.af_gamma_slope_per_s2, p.rhythm.af_gamma_intercept_per_s);
     if (!(p.rhythm.hr_bpm > lo && p.rhythm.hr_bpm < hi)) {
       std::ostringstream os;
       os.precision(4);

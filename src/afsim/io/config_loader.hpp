@@ -21,9 +21,9 @@ class ConfigError : public std::runtime_error {
 };
 
 struct ConfigRequest {
-  std::optional<std::string> preset;              ///< --preset NAME
-  std::optional<std::filesystem::path> file;      ///< --config FILE
-  std::vector<std::string> overrides;             ///< --set KEY=VALUE, in order
+  std::optional<std::string> preset;          ///< --preset NAME
+  std::optional<std::filesystem::path> file;  ///< --config FILE
+  std::vector<std::string> overrides;         ///< --set KEY=VALUE, in order
 };
 
 Parameters load_parameters(const ConfigRequest& request);

@@ -7,8 +7,8 @@
 //   integer(key, int64_t& field, unit, Range)    (also used for the uint64 seed)
 //   flag(key, bool& field)
 //   choice(key, Enum& field, table of {"name", Enum::value})
-#include <cstdint>
 #include <array>
+#include <cstdint>
 #include <limits>
 #include <string_view>
 #include <utility>
@@ -36,20 +36,20 @@ struct Range {
 template <class E, std::size_t N>
 using ChoiceTable = std::array<std::pair<std::string_view, E>, N>;
 
-inline constexpr ChoiceTable<ValveModel, 2> kValveModels = {{{"dynamic", ValveModel::dynamic},
-                                                         {"ideal", ValveModel::ideal}}};
-inline constexpr ChoiceTable<SystoleScaling, 3> kSystoleScalings = {{
-    {"sqrt_rr", SystoleScaling::sqrt_rr},
-    {"linear_rr", SystoleScaling::linear_rr},
-    {"fixed", SystoleScaling::fixed}}};
-inline constexpr ChoiceTable<RhythmKind, 3> kRhythmKinds = {{
-    {"af", RhythmKind::af}, {"nsr", RhythmKind::nsr}, {"fixed", RhythmKind::fixed}}};
-inline constexpr ChoiceTable<ContractilityModulation, 3> kModulations = {{
-    {"none", ContractilityModulation::none},
-    {"mean_preserving", ContractilityModulation::mean_preserving},
-    {"absolute", ContractilityModulation::absolute}}};
-inline constexpr ChoiceTable<ClosureDefinition, 2> kClosures = {{{"flow", ClosureDefinition::flow},
-                                                             {"angle", ClosureDefinition::angle}}};
+inline constexpr ChoiceTable<ValveModel, 2> kValveModels = {
+    {{"dynamic", ValveModel::dynamic}, {"ideal", ValveModel::ideal}}};
+inline constexpr ChoiceTable<SystoleScaling, 3> kSystoleScalings = {
+    {{"sqrt_rr", SystoleScaling::sqrt_rr},
+     {"linear_rr", SystoleScaling::linear_rr},
+     {"fixed", SystoleScaling::fixed}}};
+inline constexpr ChoiceTable<RhythmKind, 3> kRhythmKinds = {
+    {{"af", RhythmKind::af}, {"nsr", RhythmKind::nsr}, {"fixed", RhythmKind::fixed}}};
+inline constexpr ChoiceTable<ContractilityModulation, 3> kModulations = {
+    {{"none", ContractilityModulation::none},
+     {"mean_preserving", ContractilityModulation::mean_preserving},
+     {"absolute", ContractilityModulation::absolute}}};
+inline constexpr ChoiceTable<ClosureDefinition, 2> kClosures = {
+    {{"flow", ClosureDefinition::flow}, {"angle", ClosureDefinition::angle}}};
 inline constexpr ChoiceTable<JacobianMethod, 2> kJacobianMethods = {
     {{"analytic", JacobianMethod::analytic},
      {"difference_quotient", JacobianMethod::difference_quotient}}};
@@ -87,8 +87,7 @@ void visit_parameters(P& p, V&& v) {
            Range{0, 1, true, false});
   auto valve = [&](const char* prefix, auto& w) {
     const std::string_view pre(prefix);
-    v.number(pre, "CQ_ml_per_s_per_sqrt_mmHg", w.CQ_ml_per_s_per_sqrt_mmHg, "ml/(s mmHg^0.5)",
-             pos);
+    v.number(pre, "CQ_ml_per_s_per_sqrt_mmHg", w.CQ_ml_per_s_per_sqrt_mmHg, "ml/(s mmHg^0.5)", pos);
     v.number(pre, "Kp_rad_per_s2_per_mmHg", w.Kp_rad_per_s2_per_mmHg, "rad/(s^2 mmHg)", nonneg);
     v.number(pre, "Kf_per_s", w.Kf_per_s, "1/s", nonneg);
     v.number(pre, "Kb_rad_per_s_per_ml", w.Kb_rad_per_s_per_ml, "rad/(s ml)", nonneg);
@@ -123,8 +122,7 @@ void visit_parameters(P& p, V&& v) {
   v.number("rhythm", "hr_bpm", p.rhythm.hr_bpm, "bpm", Range::closed(20, 250));
   v.number("rhythm", "af_cv", p.rhythm.af_cv, "1", Range{0, 1, true, true});
   v.number("rhythm", "af_gamma_slope_per_s2", p.rhythm.af_gamma_slope_per_s2, "1/s^2", Range{});
-  v.number("rhythm", "af_gamma_intercept_per_s", p.rhythm.af_gamma_intercept_per_s, "1/s",
-           Range{});
+  v.number("rhythm", "af_gamma_intercept_per_s", p.rhythm.af_gamma_intercept_per_s, "1/s", Range{});
   v.number("rhythm", "nsr_cv", p.rhythm.nsr_cv, "1", Range{0, 1, false, true});
   v.number("rhythm", "rr_min_s", p.rhythm.rr_min_s, "s", Range{0, 2, false, true});
 

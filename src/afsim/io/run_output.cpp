@@ -142,8 +142,8 @@ void TraceCsvWriter::sample(double t_s, const State& y, const Derived& d) {
   auto& os = file_.stream();
   os << t_s;
   for (double v : y) os << ',' << v;
-  for (double v : {d.P_la, d.P_lv, d.P_ra, d.P_rv, d.Q_mi, d.Q_ao, d.Q_ti, d.Q_po, d.Q_svn,
-                   d.Q_pvn})
+  for (double v :
+       {d.P_la, d.P_lv, d.P_ra, d.P_rv, d.Q_mi, d.Q_ao, d.Q_ti, d.Q_po, d.Q_svn, d.Q_pvn})
     os << ',' << v;
   os << '\n';
 }

@@ -7,10 +7,9 @@
 //   trace.csv   t_s, every state (V_lv_ml, P_sas_mmHg, Q_sas_mlps, theta_ao_rad, ...) and the
 //               algebraic pressures and valve flows (P_lv_mmHg, Q_ao_mlps, ...)
 // CSV files start with '#' comment lines carrying the version, seed, preset and parameters.
-#include <nlohmann/json.hpp>
-
 #include <filesystem>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <ostream>
 #include <string>
 

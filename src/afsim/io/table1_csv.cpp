@@ -25,7 +25,8 @@ double to_number(const std::string& s, const std::string& where) {
   const char* e = s.data() + s.size();
   while (b < e && *b == ' ') ++b;
   const auto [p, ec] = std::from_chars(b, e, v);
-  if (ec != std::errc() || p != e) throw std::runtime_error(where + ": '" + s + "' is not a number");
+  if (ec != std::errc() || p != e)
+    throw std::runtime_error(where + ": '" + s + "' is not a number");
   return v;
 }
 
@@ -63,9 +64,10 @@ Table1 parse_table1_csv(std::string_view text, const std::string& source) {
     const std::string where = source + ":" + std::to_string(line_no);
     const auto cells = split(line);
     if (!header) {
-      if (cells.size() < 5 || cells[0] != "key" || cells[1] != "unit" || cells.back() != "max_var_pct" ||
-          (cells.size() - 3) % 2 != 0)
-        throw std::runtime_error(where + ": expected header key,unit,mean_<hr>,sd_<hr>,...,max_var_pct");
+      if (cells.size() < 5 || cells[0] != "key" || cells[1] != "unit" ||
+          cells.back() != "max_var_pct" || (cells.size() - 3) % 2 != 0)
+        throw std::runtime_error(where +
+                                 ": expected header key,unit,mean_<hr>,sd_<hr>,...,max_var_pct");
       for (std::size_t c = 2; c + 1 < cells.size(); c += 2) {
         if (cells[c].rfind("mean_", 0) != 0 || cells[c + 1].rfind("sd_", 0) != 0 ||
             cells[c].substr(5) != cells[c + 1].substr(3))

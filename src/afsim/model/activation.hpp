@@ -14,8 +14,8 @@
 namespace afsim {
 
 struct Activation {
-  double e = 0;           ///< activation [-]
-  double de_dt_per_s = 0; ///< its time derivative
+  double e = 0;            ///< activation [-]
+  double de_dt_per_s = 0;  ///< its time derivative
 };
 
 /// Ventricular contraction/relaxation of one beat.

@@ -21,11 +21,28 @@ namespace afsim {
 
 namespace state {
 enum : std::size_t {
-  V_la, V_lv, V_ra, V_rv,
-  P_sas, Q_sas, P_sat, Q_sat, P_svn,
-  P_pas, Q_pas, P_pat, Q_pat, P_pvn,
-  theta_mi, theta_ao, theta_ti, theta_po,
-  omega_mi, omega_ao, omega_ti, omega_po,
+  V_la,
+  V_lv,
+  V_ra,
+  V_rv,
+  P_sas,
+  Q_sas,
+  P_sat,
+  Q_sat,
+  P_svn,
+  P_pas,
+  Q_pas,
+  P_pat,
+  Q_pat,
+  P_pvn,
+  theta_mi,
+  theta_ao,
+  theta_ti,
+  theta_po,
+  omega_mi,
+  omega_ao,
+  omega_ti,
+  omega_po,
   count
 };
 }  // namespace state

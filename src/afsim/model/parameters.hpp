@@ -74,20 +74,20 @@ struct ActivationParameters {
   double T_vcp_at_1s_s = 0;  ///< ventricular contraction duration at RR = 1 s
   double T_vrp_at_1s_s = 0;  ///< ventricular relaxation duration at RR = 1 s
   SystoleScaling systole_scaling = SystoleScaling::sqrt_rr;
-  bool atria_active = false;           ///< false: passive atria (AF), E = E_passive
-  double atrial_onset_fraction = 0;    ///< atrial bump start, fraction of RR
-  double atrial_duration_fraction = 0; ///< atrial bump width, fraction of RR
+  bool atria_active = false;            ///< false: passive atria (AF), E = E_passive
+  double atrial_onset_fraction = 0;     ///< atrial bump start, fraction of RR
+  double atrial_duration_fraction = 0;  ///< atrial bump width, fraction of RR
 };
 
 /// Beat-to-beat RR process (SPEC sections 5-6).
 struct RhythmParameters {
   RhythmKind kind = RhythmKind::af;
-  double hr_bpm = 0;                    ///< mean heart rate; mean RR = 60 / hr
-  double af_cv = 0;                     ///< AF coefficient of variation sigma/mu of RR
-  double af_gamma_slope_per_s2 = 0;     ///< gamma = slope * mu + intercept
+  double hr_bpm = 0;                 ///< mean heart rate; mean RR = 60 / hr
+  double af_cv = 0;                  ///< AF coefficient of variation sigma/mu of RR
+  double af_gamma_slope_per_s2 = 0;  ///< gamma = slope * mu + intercept
   double af_gamma_intercept_per_s = 0;
-  double nsr_cv = 0;                    ///< NSR Gaussian RR sigma/mu
-  double rr_min_s = 0;                  ///< draws below this are redrawn (refractory floor)
+  double nsr_cv = 0;    ///< NSR Gaussian RR sigma/mu
+  double rr_min_s = 0;  ///< draws below this are redrawn (refractory floor)
 };
 
 /// E_max(n) = a * RR_{n-1}/RR_{n-2} + b (SPEC section 5 (3)).
@@ -106,8 +106,8 @@ struct InitialConditions {
 
 struct SolverParameters {
   double rtol = 0;
-  double atol = 0;               ///< absolute tolerance, scaled per state (see solver)
-  double max_step_s = 0;         ///< 0: unlimited
+  double atol = 0;        ///< absolute tolerance, scaled per state (see solver)
+  double max_step_s = 0;  ///< 0: unlimited
   std::int64_t max_steps_per_beat = 0;
   JacobianMethod jacobian = JacobianMethod::analytic;
 };
@@ -118,7 +118,7 @@ struct SimulationParameters {
   std::uint64_t seed = 0;
   ClosureDefinition closure = ClosureDefinition::angle;
   EndDiastolePairing end_diastole = EndDiastolePairing::following;
-  double steady_state_tolerance = 0; ///< relative beat-to-beat change that counts as periodic
+  double steady_state_tolerance = 0;  ///< relative beat-to-beat change that counts as periodic
 };
 
 struct Parameters {

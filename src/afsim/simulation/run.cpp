@@ -56,10 +56,9 @@ RunSummary run_simulation(const Parameters& p, const RunOptions& opt) {
           relative_change(now, previous_onset) < p.simulation.steady_state_tolerance)
         out.steady_state_beat = started;
       previous_onset = now;
-      out.volume_max_drift_ml =
-          std::fmax(out.volume_max_drift_ml,
-                    std::fabs(integ.circulation().total_volume_ml(now.data()) -
-                              out.volume_initial_ml));
+      out.volume_max_drift_ml = std::fmax(
+          out.volume_max_drift_ml,
+          std::fabs(integ.circulation().total_volume_ml(now.data()) - out.volume_initial_ml));
     } else {
       integ.finish(done);
     }

@@ -29,11 +29,11 @@ struct BeatRecord {
 };
 
 struct RunOptions {
-  std::uint64_t stream_id = 0;       ///< independent random stream (e.g. one per heart rate)
-  TraceSink* trace = nullptr;        ///< receives samples of the first trace_beats collected beats
+  std::uint64_t stream_id = 0;  ///< independent random stream (e.g. one per heart rate)
+  TraceSink* trace = nullptr;   ///< receives samples of the first trace_beats collected beats
   std::int64_t trace_beats = 0;
   double trace_dt_s = 1e-3;
-  std::function<void(const BeatRecord&)> on_beat;               ///< every collected beat
+  std::function<void(const BeatRecord&)> on_beat;  ///< every collected beat
   std::function<void(std::int64_t done, std::int64_t total)> on_progress;
   const std::atomic<bool>* cancel = nullptr;
 };
@@ -48,7 +48,7 @@ struct RunSummary {
   std::array<IndexStatistic, kIndexCount> indexes{};
   std::int64_t beats = 0;
   std::int64_t transient_beats = 0;
-  std::int64_t incomplete_beats = 0;  ///< collected beats lacking an end-systole or end-diastole
+  std::int64_t incomplete_beats = 0;    ///< collected beats lacking an end-systole or end-diastole
   std::int64_t steady_state_beat = -1;  ///< first beat whose onset state changed < tolerance
   double rr_mean_s = 0, rr_sd_s = 0;
   double collected_time_s = 0;

@@ -7,8 +7,8 @@
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include <algorithm>
-#include <cstdlib>
 #include <cmath>
+#include <cstdlib>
 #include <sstream>
 
 namespace afsim {
@@ -62,7 +62,7 @@ struct CvodeCallbacks {
     const double* x = N_VGetArrayPointer(y);
     double* q = N_VGetArrayPointer(qdot);
     const Derived d = self->circ_.derived(t, x, self->drive_);
-    const std::array<double, kSignalCount> v = {d.P_la,       x[state::V_la],  d.P_lv,
+    const std::array<double, kSignalCount> v = {d.P_la,         x[state::V_la],  d.P_lv,
                                                 x[state::V_lv], x[state::P_sas], x[state::P_pas],
                                                 x[state::P_pvn]};
     for (std::size_t s = 0; s < kSignalCount; ++s) {
@@ -92,7 +92,7 @@ struct CvodeCallbacks {
           hi = v.theta_max_rad - x[state::theta_mi + k] + kStopRootOffset_rad;
           break;
         case LeafletState::at_min:  // held while the force closes it
-          lo = d.accel[k];  // omega is 0 while held
+          lo = d.accel[k];          // omega is 0 while held
           hi = 1.0;
           break;
         case LeafletState::at_max:  // held while the force opens it
@@ -163,7 +163,8 @@ HeartIntegrator::HeartIntegrator(const Parameters& p)
     flag = CVodeSetJacFn(c.mem, &CvodeCallbacks::jacobian);
   if (flag == CV_SUCCESS) flag = CVodeQuadInit(c.mem, &CvodeCallbacks::quad, c.q);
   if (flag == CV_SUCCESS) flag = CVodeRootInit(c.mem, kRootCount, &CvodeCallbacks::roots);
-  if (flag == CV_SUCCESS && p.solver.max_step_s > 0) flag = CVodeSetMaxStep(c.mem, p.solver.max_step_s);
+  if (flag == CV_SUCCESS && p.solver.max_step_s > 0)
+    flag = CVodeSetMaxStep(c.mem, p.solver.max_step_s);
   if (flag == CV_SUCCESS)
     flag = CVodeSetMaxNumSteps(c.mem, static_cast<long>(p.solver.max_steps_per_beat));
   // A fresh Jacobian at every linear-solver setup: with a stale one the Newton iterate does

@@ -11,9 +11,9 @@
 //   10-12  dP_lv/dt, dP_sas/dt ~ Q_ao - Q_sas, dP_pas/dt ~ Q_po - Q_pas: extrema
 // A leaflet hitting a stop makes omega jump to 0, so the solver is re-initialised there;
 // releases and beat onsets keep the right-hand side continuous and need no restart (a
-// beat onset does when the previous beat was cut short before it had relaxed). Quadratures (CVODE, not error
-// controlled) accumulate int x dt and int x^2 dt of the Table-1 temporal signals and
-// int P_lv dV_lv (stroke work) over each beat.
+// beat onset does when the previous beat was cut short before it had relaxed). Quadratures (CVODE,
+// not error controlled) accumulate int x dt and int x^2 dt of the Table-1 temporal signals and int
+// P_lv dV_lv (stroke work) over each beat.
 //
 // End-systole = aortic closure, end-diastole = mitral closure (SPEC 7.1). "flow": the last
 // zero crossing of the forward flow (dP) of the closure; "angle": theta reaches theta_min.

@@ -39,13 +39,12 @@ std::string FidelityReport::summary_line() const {
   std::ostringstream os;
   os << means_ok << "/" << means_total << " means within " << targets.mean_pct << " %, " << sds_ok
      << "/" << sds_total << " SDs within " << targets.sd_pct << " %, " << trends_ok << "/"
-     << trends_total << " trends agree, " << bold_ok << "/" << bold_total
-     << " bold classes agree";
+     << trends_total << " trends agree, " << bold_ok << "/" << bold_total << " bold classes agree";
   return os.str();
 }
 
 FidelityReport compare_with_reference(const Table1& ours, const Table1& paper,
-                                       const FidelityTargets& targets) {
+                                      const FidelityTargets& targets) {
   FidelityReport rep;
   rep.targets = targets;
   // Columns present in both tables, in the paper's order.
@@ -143,13 +142,13 @@ std::string format_fidelity_md(const FidelityReport& r, const std::vector<std::s
     for (const auto& c : row.cells) {
       os << ' ' << paper_number(c.afsim_mean) << " (" << paper_number(c.paper_mean) << ", "
          << signed_pct(c.mean_diff_pct) << " %)" << (c.mean_ok ? "" : " ✗") << "<br>SD "
-         << paper_number(c.afsim_sd) << " / " << paper_number(c.paper_sd)
-         << (c.sd_ok ? "" : " ✗") << " |";
+         << paper_number(c.afsim_sd) << " / " << paper_number(c.paper_sd) << (c.sd_ok ? "" : " ✗")
+         << " |";
     }
     if (row.has_trend) {
-      os << ' ' << signed_pct(row.afsim_max_var_pct, 0) << " (" << signed_pct(row.paper_max_var_pct, 0)
-         << ") | " << (row.trend_ok() ? "✓" : "✗") << " | " << (row.bold_ok() ? "✓" : "✗")
-         << " |\n";
+      os << ' ' << signed_pct(row.afsim_max_var_pct, 0) << " ("
+         << signed_pct(row.paper_max_var_pct, 0) << ") | " << (row.trend_ok() ? "✓" : "✗") << " | "
+         << (row.bold_ok() ? "✓" : "✗") << " |\n";
     } else {
       os << " n/a | n/a | n/a |\n";
     }

@@ -48,7 +48,7 @@ struct FidelityReport {
 };
 
 FidelityReport compare_with_reference(const Table1& afsim, const Table1& paper,
-                                       const FidelityTargets& targets = {});
+                                      const FidelityTargets& targets = {});
 
 std::string format_fidelity_csv(const FidelityReport& r, const std::vector<std::string>& comments);
 std::string format_fidelity_md(const FidelityReport& r, const std::vector<std::string>& preamble);

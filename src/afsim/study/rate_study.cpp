@@ -65,8 +65,8 @@ StudyResult run_rate_study(const StudyRequest& req, const StudyProgress& progres
     try {
       validate_parameters(p);
     } catch (const ConfigError& e) {
-      throw ConfigError(std::string("--hr ") + heart_rate_dir_name(req.hr_bpm[i]).substr(3) +
-                        ": " + e.what());
+      throw ConfigError(std::string("--hr ") + heart_rate_dir_name(req.hr_bpm[i]).substr(3) + ": " +
+                        e.what());
     }
     result.runs[i].hr_bpm = req.hr_bpm[i];
     result.runs[i].params = p;

@@ -20,11 +20,11 @@
 namespace afsim {
 
 struct StudyRequest {
-  Parameters base;                  ///< everything but the heart rate
+  Parameters base;  ///< everything but the heart rate
   std::vector<double> hr_bpm;
   int threads = 1;
-  std::filesystem::path out;        ///< output directory (per-HR files go to hr_<hr>/)
-  std::int64_t trace_beats = 10;    ///< trace.csv beats per heart rate (figures 2b, 3b)
+  std::filesystem::path out;      ///< output directory (per-HR files go to hr_<hr>/)
+  std::int64_t trace_beats = 10;  ///< trace.csv beats per heart rate (figures 2b, 3b)
   const std::atomic<bool>* cancel = nullptr;
 };
 
