@@ -567,18 +567,29 @@ TEST_F(CliBadInput, SimulationFailureRemovesCreatedParentDirectories) {
   EXPECT_FALSE(fs::exists(top)) << "the run created " << top << " and did not remove it";
 }
 
-/// Starts a long run, waits until it is simulating, sends `sig`; returns the result.
-RunResult interrupt_long_run(const fs::path& out, const fs::path& root, int sig) {
-  Process p({"run", "--beats", "1000000", "--transient", "0", "--quiet", "--out", out.string()},
-            root);
+/// Starts a long command writing into `out`, waits until it is simulating, sends `sig`;
+/// returns the result. `seconds_to_exit` receives the time from the signal to the exit.
+RunResult interrupt_long_command(std::vector<std::string> args, const fs::path& out,
+                                 const fs::path& root, int sig, double* seconds_to_exit = nullptr) {
+  args.insert(args.end(), {"--out", out.string()});
+  Process p(args, root);
   // The output directory appears after the signal handlers are installed and the parameters
   // are valid; give the run a moment to enter the beat loop.
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
   while (!fs::exists(out) && std::chrono::steady_clock::now() < deadline)
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const auto t0 = std::chrono::steady_clock::now();
   if (p.pid() > 0) ::kill(p.pid(), sig);
-  return p.wait();
+  RunResult r = p.wait();
+  if (seconds_to_exit)
+    *seconds_to_exit = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+RunResult interrupt_long_run(const fs::path& out, const fs::path& root, int sig) {
+  return interrupt_long_command({"run", "--beats", "1000000", "--transient", "0", "--quiet"}, out,
+                                root, sig);
 }
 
 TEST_F(CliBadInput, InterruptLeavesNoOutputAndExits130) {
@@ -603,6 +614,24 @@ TEST_F(CliBadInput, InterruptRemovesCreatedOutputDirectories) {
   EXPECT_EQ(r.exit_code, 130) << r.err;
   EXPECT_FALSE(fs::exists(out)) << "left " << describe(listing(out));
   EXPECT_FALSE(fs::exists(top)) << "the run created " << top << " and did not remove it";
+}
+
+TEST_F(CliBadInput, InterruptedStudyStopsWithinASecondAndLeavesNothing) {
+  // Two heart rates on two threads, both in their beat loops when the signal arrives.
+  const fs::path top = root_ / "a";
+  const fs::path out = top / "study";
+  double seconds = 0;
+  const RunResult r =
+      interrupt_long_command({"study", "--beats", "1000000", "--transient", "0", "--hr", "50,130",
+                              "--threads", "2", "--quiet", "--no-figures"},
+                             out, root_, SIGINT, &seconds);
+  EXPECT_EQ(r.signal, 0) << "killed by signal " << r.signal;
+  EXPECT_EQ(r.exit_code, 130) << r.err;
+  const std::string line = single_line(r.err, "interrupted study");
+  EXPECT_NE(line.find("interrupted"), std::string::npos) << line;
+  EXPECT_LT(seconds, 1.0);  // issue 5: an interrupted run stops within a second
+  EXPECT_FALSE(fs::exists(out)) << "left " << describe(listing(out));
+  EXPECT_FALSE(fs::exists(top)) << "the study created " << top << " and did not remove it";
 }
 
 }  // namespace
