@@ -22,6 +22,7 @@
 #include <thread>
 #include <vector>
 
+#include "support/afsim_process.hpp"
 #include "support/temp_dir_fixture.hpp"
 
 extern char** environ;
@@ -30,82 +31,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct RunResult {
-  int exit_code = -1;  ///< WEXITSTATUS, or -1 if the process did not exit normally
-  int signal = 0;      ///< terminating signal, if any
-  std::string out;     ///< stdout
-  std::string err;     ///< stderr
-};
-
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-void write_text(const fs::path& p, const std::string& text) {
-  std::ofstream out(p, std::ios::binary | std::ios::trunc);
-  out << text;
-  ASSERT_TRUE(out.good()) << "cannot write " << p;
-}
-
-/// A started afsim process whose stdout and stderr go to files in `capture_dir`.
-class Process {
- public:
-  Process(const std::vector<std::string>& args, const fs::path& capture_dir)
-      : out_path_(capture_dir / ".afsim-stdout"), err_path_(capture_dir / ".afsim-stderr") {
-    std::vector<std::string> argv_s{AFSIM_BINARY};
-    argv_s.insert(argv_s.end(), args.begin(), args.end());
-    std::vector<char*> argv;
-    for (auto& s : argv_s) argv.push_back(s.data());
-    argv.push_back(nullptr);
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_addopen(&fa, 1, out_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_addopen(&fa, 2, err_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int rc = posix_spawn(&pid_, AFSIM_BINARY, &fa, nullptr, argv.data(), environ);
-    posix_spawn_file_actions_destroy(&fa);
-    if (rc != 0) {
-      pid_ = -1;
-      ADD_FAILURE() << "posix_spawn(" << AFSIM_BINARY << ") failed: " << rc;
-    }
-  }
-  Process(const Process&) = delete;
-  Process& operator=(const Process&) = delete;
-  ~Process() {
-    if (pid_ > 0) {
-      ::kill(pid_, SIGKILL);
-      wait();
-    }
-  }
-
-  pid_t pid() const { return pid_; }
-
-  RunResult wait() {
-    RunResult r;
-    if (pid_ <= 0) return r;
-    int status = 0;
-    while (::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
-    }
-    pid_ = -1;
-    if (WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
-    if (WIFSIGNALED(status)) r.signal = WTERMSIG(status);
-    r.out = read_text(out_path_);
-    r.err = read_text(err_path_);
-    std::error_code ec;
-    fs::remove(out_path_, ec);
-    fs::remove(err_path_, ec);
-    return r;
-  }
-
- private:
-  fs::path out_path_, err_path_;
-  pid_t pid_ = -1;
-};
-
-RunResult run_afsim(const std::vector<std::string>& args, const fs::path& capture_dir) {
-  Process p(args, capture_dir);
-  return p.wait();
-}
+using afsim::testing_support::Process;
+using afsim::testing_support::read_text;
+using afsim::testing_support::run_afsim;
+using afsim::testing_support::RunResult;
+using afsim::testing_support::write_text;
 
 std::string join(const std::vector<std::string>& args) {
   std::string s = "afsim";

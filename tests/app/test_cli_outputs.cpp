@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "afsim/version.hpp"
+#include "support/afsim_process.hpp"
 #include "support/temp_dir_fixture.hpp"
 
 extern char** environ;
@@ -31,55 +32,10 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-struct RunResult {
-  int exit_code = -1;
-  int signal = 0;
-  std::string out, err;
-};
-
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-void write_text(const fs::path& p, const std::string& text) {
-  std::ofstream out(p, std::ios::binary | std::ios::trunc);
-  out << text;
-  ASSERT_TRUE(out.good()) << "cannot write " << p;
-}
-
-/// Runs the afsim binary with `args`, capturing stdout/stderr through files in `capture_dir`.
-RunResult run_afsim(const std::vector<std::string>& args, const fs::path& capture_dir) {
-  const fs::path out_path = capture_dir / ".afsim-stdout", err_path = capture_dir / ".afsim-stderr";
-  std::vector<std::string> argv_s{AFSIM_BINARY};
-  argv_s.insert(argv_s.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& s : argv_s) argv.push_back(s.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&fa, 2, err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  pid_t pid = -1;
-  const int rc = posix_spawn(&pid, AFSIM_BINARY, &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  RunResult r;
-  if (rc != 0) {
-    ADD_FAILURE() << "posix_spawn(" << AFSIM_BINARY << ") failed: " << rc;
-    return r;
-  }
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  if (WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
-  if (WIFSIGNALED(status)) r.signal = WTERMSIG(status);
-  r.out = read_text(out_path);
-  r.err = read_text(err_path);
-  std::error_code ec;
-  fs::remove(out_path, ec);
-  fs::remove(err_path, ec);
-  return r;
-}
+using afsim::testing_support::read_text;
+using afsim::testing_support::run_afsim;
+using afsim::testing_support::RunResult;
+using afsim::testing_support::write_text;
 
 std::set<std::string> listing(const fs::path& dir) {
   std::set<std::string> names;
