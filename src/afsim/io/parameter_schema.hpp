@@ -145,11 +145,19 @@ void visit_parameters(P& p, V&& v) {
   v.number("initial", "P_pvn_mmHg", ic.P_pvn_mmHg, "mmHg", Range::closed(-50, 400));
 
   v.number("solver", "rtol", p.solver.rtol, "1", Range{0, 1e-2, true, false});
-  v.number("solver", "atol", p.solver.atol, "state units", Range{0, 1, true, false});
+  v.number("solver", "atol", p.solver.atol, "1", Range{0, 1, true, false});
   v.number("solver", "max_step_s", p.solver.max_step_s, "s", Range::closed(0, 10));
   v.integer("solver", "max_steps_per_beat", p.solver.max_steps_per_beat, "1",
             Range::closed(100, 1e9));
   v.choice("solver", "jacobian", p.solver.jacobian, kJacobianMethods);
+  // After every plain solver key: TOML output cannot return to [solver] after this table.
+  auto& sc = p.solver.state_scale;
+  v.number("solver.state_scale", "volume_ml", sc.volume_ml, "ml", Range::positive());
+  v.number("solver.state_scale", "pressure_mmHg", sc.pressure_mmHg, "mmHg", Range::positive());
+  v.number("solver.state_scale", "flow_ml_per_s", sc.flow_ml_per_s, "ml/s", Range::positive());
+  v.number("solver.state_scale", "angle_rad", sc.angle_rad, "rad", Range::positive());
+  v.number("solver.state_scale", "angular_velocity_rad_per_s", sc.angular_velocity_rad_per_s,
+           "rad/s", Range::positive());
 
   v.integer("simulation", "beats", p.simulation.beats, "1", Range::closed(1, 1e8));
   v.integer("simulation", "transient_beats", p.simulation.transient_beats, "1",

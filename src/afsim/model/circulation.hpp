@@ -9,6 +9,7 @@
 // Total blood volume sum(V_chambers) + sum(C P) is an exact invariant of these equations.
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <string_view>
 
 #include "afsim/model/activation.hpp"
@@ -51,6 +52,17 @@ using State = std::array<double, kStateCount>;
 
 enum class ValveId : std::size_t { mitral, aortic, tricuspid, pulmonary };
 inline constexpr std::size_t kValveCount = 4;
+
+/// What physical quantity a state is (for per-kind absolute tolerances).
+enum class StateKind : std::uint8_t { volume, pressure, flow, angle, angular_velocity };
+constexpr StateKind state_kind(std::size_t i) {
+  using enum StateKind;
+  if (i <= state::V_rv) return volume;
+  if (i == state::Q_sas || i == state::Q_sat || i == state::Q_pas || i == state::Q_pat) return flow;
+  if (i < state::theta_mi) return pressure;
+  if (i < state::omega_mi) return angle;
+  return angular_velocity;
+}
 
 /// Names of the states for trace output (e.g. "V_lv_ml", "theta_ao_rad").
 const std::array<std::string_view, kStateCount>& state_names();

@@ -104,9 +104,21 @@ struct InitialConditions {
   double P_pas_mmHg = 0, P_pat_mmHg = 0, P_pvn_mmHg = 0;
 };
 
+/// Typical magnitude of each kind of state. The absolute tolerance of a state is
+/// solver.atol times its kind's scale, so one dimensionless atol means the same fraction of
+/// a volume, a pressure, a flow or a leaflet angle.
+struct StateScales {
+  double volume_ml = 1;
+  double pressure_mmHg = 1;
+  double flow_ml_per_s = 1;
+  double angle_rad = 1;
+  double angular_velocity_rad_per_s = 1;
+};
+
 struct SolverParameters {
   double rtol = 0;
-  double atol = 0;        ///< absolute tolerance, scaled per state (see solver)
+  double atol = 0;  ///< absolute tolerance relative to state_scale (dimensionless)
+  StateScales state_scale;
   double max_step_s = 0;  ///< 0: unlimited
   std::int64_t max_steps_per_beat = 0;
   JacobianMethod jacobian = JacobianMethod::analytic;

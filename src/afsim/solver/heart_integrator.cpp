@@ -11,6 +11,9 @@
 #include <cstdlib>
 #include <sstream>
 
+#include "afsim/solver/fixed_size_linear_solver.hpp"
+#include "afsim/solver/optimised_vector_ops.hpp"
+
 namespace afsim {
 
 namespace {
@@ -37,6 +40,7 @@ struct HeartIntegrator::Cvode {
   SUNMatrix A = nullptr;
   SUNLinearSolver LS = nullptr;
   std::array<int, kRootCount> roots{};
+  std::array<double, kStateCount * kStateCount> jacobian_rowmajor{};
 
   ~Cvode() {
     if (mem) CVodeFree(&mem);
@@ -115,15 +119,24 @@ struct CvodeCallbacks {
     return 0;
   }
 
-  static int jacobian(sunrealtype t, N_Vector y, N_Vector, SUNMatrix J, void* ud, N_Vector,
-                      N_Vector, N_Vector) {
+  /// The Newton matrix A = I - gamma J directly (CVODE would otherwise zero, fill, copy and
+  /// scale a SUNDIALS dense matrix, with the unoptimised library kernels). J is kept between
+  /// calls and re-evaluated when CVODE says it is out of date (jok false).
+  static int linear_system(sunrealtype t, N_Vector y, N_Vector, SUNMatrix A, sunbooleantype jok,
+                           sunbooleantype* jcur, sunrealtype gamma, void* ud, N_Vector, N_Vector,
+                           N_Vector) {
     auto* self = static_cast<HeartIntegrator*>(ud);
-    std::array<double, kStateCount * kStateCount> rowmajor;
-    self->circ_.jacobian(t, N_VGetArrayPointer(y), rowmajor.data(), self->drive_, self->leaflets_);
-    for (std::size_t j = 0; j < kStateCount; ++j) {
-      double* col = SUNDenseMatrix_Column(J, static_cast<sunindextype>(j));
-      for (std::size_t i = 0; i < kStateCount; ++i) col[i] = rowmajor[i * kStateCount + j];
+    auto& J = self->cv_->jacobian_rowmajor;
+    if (!jok) {
+      self->circ_.jacobian(t, N_VGetArrayPointer(y), J.data(), self->drive_, self->leaflets_);
+      *jcur = SUNTRUE;
+    } else {
+      *jcur = SUNFALSE;
     }
+    double* a = SUNDenseMatrix_Data(A);  // column-major
+    for (std::size_t j = 0; j < kStateCount; ++j)
+      for (std::size_t i = 0; i < kStateCount; ++i)
+        a[j * kStateCount + i] = (i == j ? 1.0 : 0.0) - gamma * J[i * kStateCount + j];
     return 0;
   }
 
@@ -145,9 +158,36 @@ HeartIntegrator::HeartIntegrator(const Parameters& p)
   c.y = N_VNew_Serial(static_cast<sunindextype>(kStateCount), c.ctx);
   c.q = N_VNew_Serial(kQuadCount, c.ctx);
   c.atol = N_VNew_Serial(static_cast<sunindextype>(kStateCount), c.ctx);
+  if (!c.y || !c.q || !c.atol) throw SolverError("cannot allocate solver vectors");
+  // CVODE clones its work vectors from y and q, so they all get the compiled kernels.
+  for (N_Vector v : {c.y, c.q, c.atol}) install_optimised_vector_ops(v);
   std::copy(y_.begin(), y_.end(), N_VGetArrayPointer(c.y));
   N_VConst(0.0, c.q);
-  N_VConst(p.solver.atol, c.atol);
+  {
+    const StateScales& sc = p.solver.state_scale;
+    double* a = N_VGetArrayPointer(c.atol);
+    for (std::size_t i = 0; i < kStateCount; ++i) {
+      double scale = 1;
+      switch (state_kind(i)) {
+        case StateKind::volume:
+          scale = sc.volume_ml;
+          break;
+        case StateKind::pressure:
+          scale = sc.pressure_mmHg;
+          break;
+        case StateKind::flow:
+          scale = sc.flow_ml_per_s;
+          break;
+        case StateKind::angle:
+          scale = sc.angle_rad;
+          break;
+        case StateKind::angular_velocity:
+          scale = sc.angular_velocity_rad_per_s;
+          break;
+      }
+      a[i] = p.solver.atol * scale;
+    }
+  }
 
   c.mem = CVodeCreate(CV_BDF, c.ctx);
   if (!c.mem) throw SolverError("cannot create CVODE memory");
@@ -157,10 +197,11 @@ HeartIntegrator::HeartIntegrator(const Parameters& p)
   if (flag == CV_SUCCESS) flag = CVodeSetUserData(c.mem, this);
   c.A = SUNDenseMatrix(static_cast<sunindextype>(kStateCount),
                        static_cast<sunindextype>(kStateCount), c.ctx);
-  c.LS = SUNLinSol_Dense(c.y, c.A, c.ctx);
+  c.LS = make_fixed_size_linear_solver(c.ctx);
+  if (!c.LS) throw SolverError("cannot create the linear solver");
   if (flag == CV_SUCCESS) flag = CVodeSetLinearSolver(c.mem, c.LS, c.A);
   if (flag == CV_SUCCESS && p.solver.jacobian == JacobianMethod::analytic)
-    flag = CVodeSetJacFn(c.mem, &CvodeCallbacks::jacobian);
+    flag = CVodeSetLinSysFn(c.mem, &CvodeCallbacks::linear_system);
   if (flag == CV_SUCCESS) flag = CVodeQuadInit(c.mem, &CvodeCallbacks::quad, c.q);
   if (flag == CV_SUCCESS) flag = CVodeRootInit(c.mem, kRootCount, &CvodeCallbacks::roots);
   if (flag == CV_SUCCESS && p.solver.max_step_s > 0)
