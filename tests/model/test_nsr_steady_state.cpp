@@ -7,7 +7,8 @@
 //     fixed RR = 1 s), compared with the healthy adult state KS 2006 reproduces: CO ~ 5 l/min,
 //     aortic pressure ~ 120/80 mmHg.
 // Steady state: RunSummary.steady_state_beat, the first beat whose onset state differs from the
-// previous one by less than simulation.steady_state_tolerance (1e-4 relative in the presets).
+// previous one by less than simulation.steady_state_tolerance (1e-4 in the presets), relative to
+// each state or, when smaller, its kind's typical magnitude (solver.state_scale).
 #include <gtest/gtest.h>
 
 #include <algorithm>

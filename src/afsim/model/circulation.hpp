@@ -64,6 +64,23 @@ constexpr StateKind state_kind(std::size_t i) {
   return angular_velocity;
 }
 
+/// The typical magnitude of state i (solver.state_scale of its kind).
+constexpr double typical_magnitude(const StateScales& s, std::size_t i) {
+  switch (state_kind(i)) {
+    case StateKind::volume:
+      return s.volume_ml;
+    case StateKind::pressure:
+      return s.pressure_mmHg;
+    case StateKind::flow:
+      return s.flow_ml_per_s;
+    case StateKind::angle:
+      return s.angle_rad;
+    case StateKind::angular_velocity:
+      return s.angular_velocity_rad_per_s;
+  }
+  return 1.0;
+}
+
 /// Names of the states for trace output (e.g. "V_lv_ml", "theta_ao_rad").
 const std::array<std::string_view, kStateCount>& state_names();
 

@@ -13,10 +13,13 @@ namespace {
 /// Max relative change of volumes, pressures and flows between two beat onsets.
 constexpr std::int64_t kExtraBeats = 2;
 
-double relative_change(const State& a, const State& b) {
+// Largest change of a volume, pressure or flow relative to its size, or to its kind's typical
+// magnitude when it is smaller (a flow near 0 at the onset carries the solver's absolute error).
+double relative_change(const State& a, const State& b, const StateScales& scales) {
   double m = 0;
   for (std::size_t i = 0; i < state::theta_mi; ++i)
-    m = std::fmax(m, std::fabs(a[i] - b[i]) / (std::fabs(b[i]) + 1.0));
+    m = std::fmax(
+        m, std::fabs(a[i] - b[i]) / std::fmax(std::fabs(b[i]), typical_magnitude(scales, i)));
   return m;
 }
 }  // namespace
@@ -52,8 +55,8 @@ RunSummary run_simulation(const Parameters& p, const RunOptions& opt) {
       integ.run_beat(beat, done, tracing ? opt.trace : nullptr, opt.trace_dt_s);
       ++started;
       const State& now = integ.state();
-      if (out.steady_state_beat < 0 &&
-          relative_change(now, previous_onset) < p.simulation.steady_state_tolerance)
+      if (out.steady_state_beat < 0 && relative_change(now, previous_onset, p.solver.state_scale) <
+                                           p.simulation.steady_state_tolerance)
         out.steady_state_beat = started;
       previous_onset = now;
       out.volume_max_drift_ml = std::fmax(

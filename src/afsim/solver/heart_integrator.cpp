@@ -164,29 +164,9 @@ HeartIntegrator::HeartIntegrator(const Parameters& p)
   std::copy(y_.begin(), y_.end(), N_VGetArrayPointer(c.y));
   N_VConst(0.0, c.q);
   {
-    const StateScales& sc = p.solver.state_scale;
     double* a = N_VGetArrayPointer(c.atol);
-    for (std::size_t i = 0; i < kStateCount; ++i) {
-      double scale = 1;
-      switch (state_kind(i)) {
-        case StateKind::volume:
-          scale = sc.volume_ml;
-          break;
-        case StateKind::pressure:
-          scale = sc.pressure_mmHg;
-          break;
-        case StateKind::flow:
-          scale = sc.flow_ml_per_s;
-          break;
-        case StateKind::angle:
-          scale = sc.angle_rad;
-          break;
-        case StateKind::angular_velocity:
-          scale = sc.angular_velocity_rad_per_s;
-          break;
-      }
-      a[i] = p.solver.atol * scale;
-    }
+    for (std::size_t i = 0; i < kStateCount; ++i)
+      a[i] = p.solver.atol * typical_magnitude(p.solver.state_scale, i);
   }
 
   c.mem = CVodeCreate(CV_BDF, c.ctx);
