@@ -416,10 +416,11 @@ void HeartIntegrator::run_beat(const Beat& beat, std::vector<BeatMeasurements>& 
     const double tout = trace ? std::min(next_sample, t_end) : t_end;
     double tret = t_;
     const int flag = CVode(c.mem, tout, c.y, &tret, CV_NORMAL);
-    if (flag < 0) fail("CVODE failed", flag);
+    // On failure too: CVODE returns its last successful time and state, which the report shows.
     t_ = tret;
     const double* yv = N_VGetArrayPointer(c.y);
     std::copy(yv, yv + kStateCount, y_.begin());
+    if (flag < 0) fail("CVODE failed", flag);
     if (flag == CV_ROOT_RETURN) {
       handle_roots();
       if (pending_done_ && has_pending_) {
