@@ -451,6 +451,41 @@ TEST_F(ConfigLoader, DirectoryAsConfigFileIsAReadError) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// load_parameters_from_text (the in-memory form of --config, used by fuzz/fuzz_config.cpp)
+
+TEST_F(ConfigLoader, TextLoadsLikeTheSameFile) {
+  const std::string text =
+      "base = \"nsr\"\n[rhythm]\nhr_bpm = 90.0\n[heart.lv]\nE_passive_mmHg_per_ml = 0.1\n";
+  ConfigRequest r = file_request(text);
+  r.overrides = {"rhythm.hr_bpm = 95", "heart.lv.V0_ml = 3.0"};
+  ConfigRequest t;
+  t.overrides = r.overrides;
+  const Parameters from_file = load_parameters(r);
+  const Parameters from_text = load_parameters_from_text(text, "inline.toml", t);
+  EXPECT_EQ(parameters_to_toml(from_text), parameters_to_toml(from_file));
+  EXPECT_DOUBLE_EQ(from_text.rhythm.hr_bpm, 95.0);
+  // Without base or name the source name stands for the file name, as the path does.
+  EXPECT_EQ(load_parameters_from_text(parameters_to_toml(from_text), "x.toml").preset, "nsr");
+  ConfigRequest p;
+  p.preset = "nsr";
+  EXPECT_EQ(load_parameters_from_text("[rhythm]\nhr_bpm = 80.0\n", "x.toml", p).rhythm.kind,
+            RhythmKind::nsr);
+}
+
+TEST_F(ConfigLoader, TextErrorsNameTheSource) {
+  try {
+    load_parameters_from_text("base = \"nsr\"\n[heart.lv]\nV0_ml = -1.0\n", "inline.toml");
+    ADD_FAILURE() << "no ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("inline.toml:3"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(load_parameters_from_text("", "empty.toml"), ConfigError);  // every key missing
+  ConfigRequest r;
+  r.file = "some.toml";
+  EXPECT_THROW(load_parameters_from_text("base = \"nsr\"\n", "x.toml", r), std::invalid_argument);
+}
+
+// ---------------------------------------------------------------------------------------------
 // examples/*.toml
 
 TEST_F(ConfigLoader, EveryExampleConfigLoads) {

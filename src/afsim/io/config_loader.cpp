@@ -329,20 +329,21 @@ std::string parameters_to_toml(const Parameters& p) {
   return w.os.str();
 }
 
-Parameters load_parameters(const ConfigRequest& req) {
+namespace {
+
+/// The one loading path: `file_text` is the config file's contents (named `file_name` in
+/// messages), or nullopt when there is no config file.
+Parameters load_layers(const ConfigRequest& req, std::optional<std::string_view> file_text,
+                       const std::string& file_name) {
   FlatConfig file_layer;
-  std::string file_name;
-  if (req.file) {
-    file_name = req.file->string();
-    file_layer = parse_toml(read_file(*req.file), file_name);
-  }
+  if (file_text) file_layer = parse_toml(*file_text, file_name);
   std::optional<std::string> base = req.preset;
   if (auto it = file_layer.find("base"); it != file_layer.end()) {
     if (!std::holds_alternative<std::string>(it->second.v))
       throw ConfigError(it->second.origin + ": key 'base' must be a preset name string");
     base = std::get<std::string>(it->second.v);
   }
-  if (!req.file && !base) base = "anselmino2015-af";
+  if (!file_text && !base) base = "anselmino2015-af";
 
   FlatConfig cfg;
   if (base) cfg = resolve_preset(*base);
@@ -373,10 +374,24 @@ Parameters load_parameters(const ConfigRequest& req) {
   try {
     validate_parameters(p);
   } catch (const ConfigError& e) {
-    if (!req.file) throw;
+    if (!file_text) throw;
     throw ConfigError(file_name + ": " + e.what());
   }
   return p;
+}
+
+}  // namespace
+
+Parameters load_parameters(const ConfigRequest& req) {
+  if (!req.file) return load_layers(req, std::nullopt, {});
+  return load_layers(req, read_file(*req.file), req.file->string());
+}
+
+Parameters load_parameters_from_text(std::string_view toml, std::string_view source_name,
+                                     const ConfigRequest& request) {
+  if (request.file)
+    throw std::invalid_argument("load_parameters_from_text: request.file must be empty");
+  return load_layers(request, toml, std::string(source_name));
 }
 
 void validate_parameters(const Parameters& p) {

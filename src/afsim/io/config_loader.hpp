@@ -9,6 +9,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "afsim/model/parameters.hpp"
@@ -27,6 +28,12 @@ struct ConfigRequest {
 };
 
 Parameters load_parameters(const ConfigRequest& request);
+/// As load_parameters with the config file given as TOML text instead of a path: `source_name`
+/// stands for the file name in messages (and as the preset name when there is no base or name).
+/// request.preset and request.overrides apply as usual; request.file must be empty
+/// (std::invalid_argument otherwise).
+Parameters load_parameters_from_text(std::string_view toml, std::string_view source_name,
+                                     const ConfigRequest& request = {});
 /// Checks relations between values (theta_min < theta_max, HR inside the RR law, ...).
 void validate_parameters(const Parameters& p);
 
