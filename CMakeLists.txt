@@ -13,6 +13,7 @@ option(AFSIM_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer"
 option(AFSIM_WERROR "Treat warnings as errors" ON)
 option(AFSIM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(AFSIM_BUILD_BENCH "Build the Google Benchmark suite" ON)
+option(AFSIM_FUZZ "Build the libFuzzer targets of fuzz/ (clang; instruments the whole library)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
   # GCC 12 reports false -Wrestrict positives inside libstdc++ string concatenation.
@@ -24,12 +25,33 @@ if(AFSIM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
 endif()
+if(AFSIM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "AFSIM_FUZZ needs clang: -DCMAKE_CXX_COMPILER=clang++ (see `make fuzz`)")
+  endif()
+  # Coverage instrumentation everywhere; only the fuzz targets link the libFuzzer runtime.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+    -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(SUNDIALS 6 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
+
+set(AFSIM_TOML tomlplusplus::tomlplusplus)
+if(AFSIM_FUZZ)
+  # toml++ compiled in header-only mode (the same Debian 3.3 sources) instead of linking the
+  # uninstrumented shared library, so the fuzzer also gets coverage and sanitizer checks
+  # inside the TOML parser.
+  add_library(afsim_toml_header_only INTERFACE)
+  target_include_directories(afsim_toml_header_only SYSTEM INTERFACE
+    "$<TARGET_PROPERTY:tomlplusplus::tomlplusplus,INTERFACE_INCLUDE_DIRECTORIES>")
+  target_compile_definitions(afsim_toml_header_only INTERFACE TOML_HEADER_ONLY=1)
+  set(AFSIM_TOML afsim_toml_header_only)
+endif()
 
 # Presets are data files in presets/; they are embedded into the library so the
 # binary works from any directory, and the files stay the editable source.
@@ -50,16 +72,24 @@ add_library(afsim_core STATIC ${AFSIM_LIB_SOURCES} "${CMAKE_BINARY_DIR}/generate
 target_include_directories(afsim_core PUBLIC "${CMAKE_SOURCE_DIR}/src" "${CMAKE_BINARY_DIR}/generated")
 target_link_libraries(afsim_core PUBLIC SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared
   SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
-  tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json Threads::Threads)
+  ${AFSIM_TOML} nlohmann_json::nlohmann_json Threads::Threads)
 
 add_executable(afsim app/main.cpp app/commands.cpp)
 target_link_libraries(afsim PRIVATE afsim_core CLI11::CLI11)
 
-if(AFSIM_BUILD_TESTS)
+if(AFSIM_FUZZ)
+  # A fuzz build directory holds the fuzz targets only (tests and benchmarks are built and
+  # run by the normal and the AFSIM_SANITIZE builds).
+  if(AFSIM_BUILD_TESTS OR AFSIM_BUILD_BENCH)
+    message(STATUS "AFSIM_FUZZ: tests and benchmarks are not built in this build directory")
+  endif()
+  add_subdirectory(fuzz)
+endif()
+if(AFSIM_BUILD_TESTS AND NOT AFSIM_FUZZ)
   enable_testing()
   add_subdirectory(tests)
 endif()
-if(AFSIM_BUILD_BENCH)
+if(AFSIM_BUILD_BENCH AND NOT AFSIM_FUZZ)
   find_package(benchmark QUIET)
   if(benchmark_FOUND)
     add_subdirectory(bench)

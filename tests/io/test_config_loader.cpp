@@ -485,6 +485,28 @@ TEST_F(ConfigLoader, TextErrorsNameTheSource) {
   EXPECT_THROW(load_parameters_from_text("base = \"nsr\"\n", "x.toml", r), std::invalid_argument);
 }
 
+TEST_F(ConfigLoader, FuzzDictionaryHasEveryKey) {
+  const std::string dict = read_text(fs::path(AFSIM_SOURCE_DIR) / "fuzz" / "config.dict");
+  ASSERT_FALSE(dict.empty());
+  for (const auto& k : parameter_keys())
+    EXPECT_NE(dict.find("\n\"" + k + "\"\n"), std::string::npos) << k << " not in fuzz/config.dict";
+}
+
+// Inputs that reach two known toml++ 3.3.0 bugs (fuzz/README.md): an assertion in debug builds
+// and undefined behaviour in release builds, but the Debian library afsim links reports syntax
+// errors, as a fixed toml++ does.
+TEST_F(ConfigLoader, TableHeaderWithBadKeyStartIsASyntaxError) {
+  for (const char* header : {"[+a]", "[#]", "[[[1]]]", "[ =]", "[\nx]"})
+    expect_error(based(std::string(header) + "\nC_ml_per_mmHg = 1.6\n"),
+                 {":2", "TOML syntax error"});
+}
+
+TEST_F(ConfigLoader, NonAsciiAfterABareKeyIsASyntaxError) {
+  expect_error(based("[heart.lv]\nE_active_mm\xc3\xa9_per_ml = 2.0\n"),
+               {":3", "TOML syntax error"});
+  expect_error(based("[heart.l\xce\xb1]\nV0_ml = 2.0\n"), {":2", "TOML syntax error"});
+}
+
 // ---------------------------------------------------------------------------------------------
 // examples/*.toml
 
