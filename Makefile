@@ -3,7 +3,7 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 
-.PHONY: all deps build study test test-fast sanitize bench format format-check clean
+.PHONY: all deps build study test test-fast sanitize fuzz bench format format-check clean
 
 all: build
 
@@ -35,6 +35,22 @@ sanitize: deps
 	cmake --build build-asan -j $(JOBS)
 	cd build-asan && ctest --output-on-failure -j $(JOBS) -LE fidelity
 
+## libFuzzer + ASan + UBSan on the config loader for FUZZ_SECONDS (fuzz/README.md). New corpus
+## entries and crash artifacts go to build-fuzz/, never into the repository; any finding fails.
+FUZZ_SECONDS ?= 60
+FUZZ_DIR := build-fuzz/fuzz-run
+fuzz: deps
+	cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=Fuzz -DCMAKE_CXX_FLAGS_FUZZ="-O1 -g" \
+	  -DCMAKE_CXX_COMPILER=/usr/bin/clang++ -DAFSIM_FUZZ=ON -DAFSIM_BUILD_TESTS=OFF \
+	  -DAFSIM_BUILD_BENCH=OFF
+	cmake --build build-fuzz -j $(JOBS) --target fuzz_config
+	mkdir -p $(FUZZ_DIR)/corpus $(FUZZ_DIR)/artifacts
+	cp -L fuzz/corpus/config/* $(FUZZ_DIR)/corpus/
+	UBSAN_OPTIONS=print_stacktrace=1 build-fuzz/fuzz/fuzz_config $(FUZZ_DIR)/corpus \
+	  -dict=fuzz/config.dict -max_total_time=$(FUZZ_SECONDS) -timeout=10 -max_len=16384 \
+	  -print_final_stats=1 -artifact_prefix=$(FUZZ_DIR)/artifacts/ \
+	  || { echo "make fuzz: FINDING, input in $(FUZZ_DIR)/artifacts/ (see fuzz/README.md)"; exit 1; }
+
 ## Whole-run benchmark against the tight-tolerance and RK4 baselines (see BENCHMARKS.md).
 bench: build
 	cmake --build $(BUILD) -j $(JOBS) --target afsim_bench bench_model
@@ -47,4 +63,4 @@ format-check:
 	clang-format --dry-run -Werror $$(git ls-files '*.cpp' '*.hpp')
 
 clean:
-	rm -rf $(BUILD) build-asan
+	rm -rf $(BUILD) build-asan build-fuzz

@@ -13,6 +13,8 @@ PACKAGES=(
   libbenchmark-dev                 # Google Benchmark microbenchmarks
   gnuplot-nox                      # figures of the study
   clang clang-format               # sanitizer/fuzz builds and formatting checks
+  clang-14 libclang-rt-14-dev      # /usr/bin/clang++ of `make fuzz` and its libFuzzer/ASan/UBSan
+                                   # runtime (only a Recommends of clang-14, so named here)
 )
 
 missing=()
