@@ -45,11 +45,13 @@ set(AFSIM_TOML tomlplusplus::tomlplusplus)
 if(AFSIM_FUZZ)
   # toml++ compiled in header-only mode (the same Debian 3.3 sources) instead of linking the
   # uninstrumented shared library, so the fuzzer also gets coverage and sanitizer checks
-  # inside the TOML parser.
+  # inside the TOML parser; its assertions go to the fuzz target (fuzz/toml_assert_hook.hpp).
   add_library(afsim_toml_header_only INTERFACE)
   target_include_directories(afsim_toml_header_only SYSTEM INTERFACE
     "$<TARGET_PROPERTY:tomlplusplus::tomlplusplus,INTERFACE_INCLUDE_DIRECTORIES>")
   target_compile_definitions(afsim_toml_header_only INTERFACE TOML_HEADER_ONLY=1)
+  target_compile_options(afsim_toml_header_only INTERFACE
+    "SHELL:-include ${CMAKE_SOURCE_DIR}/fuzz/toml_assert_hook.hpp")
   set(AFSIM_TOML afsim_toml_header_only)
 endif()
 

@@ -19,11 +19,13 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "afsim/io/config_loader.hpp"
+#include "toml_assert_hook.hpp"
 
 namespace {
 
@@ -56,55 +58,48 @@ void split_input(std::string_view input, std::string_view& config,
   }
 }
 
-bool is_key_start(char c) {
-  return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' ||
-         c == '-' || c == '"' || c == '\'';
+// Known toml++ 3.3.0 bugs (Debian 12 libtomlplusplus-dev 3.3.0+ds-1), not afsim's; fuzz/README.md
+// describes them. Precondition violations: toml++'s internal assertions reach the handler
+// below (fuzz/toml_assert_hook.hpp). Listed ones (by file and line of the installed headers, so
+// that a new toml++ version fails loudly and gets re-checked) are let through: the parser goes
+// on as in the Debian library, which is built without assertions, and the input is not
+// counted. Any other assertion aborts.
+struct KnownTomlAssert {
+  const char* file_suffix;
+  int line;
+  const char* what;
+};
+constexpr KnownTomlAssert kKnownTomlAsserts[] = {
+    // parse_table_header() calls parse_key() on `[+a]`, `[#]`, `[[[1]]]`, `[` + line break;
+    // upstream marzer/tomlplusplus pull request 301.
+    {"toml++/impl/parser.inl", 3037, "is_bare_key_character(*cp) || is_string_delimiter(*cp)"},
+    // parse_array() calls parse_value() on a '}' where a value is expected: `b = [}`.
+    {"toml++/impl/parser.inl", 2549, "!is_value_terminator(*cp)"},
+    // parse_date_time() calls parse_time() on a non-digit after the 'T': `m = 1979-05-27T:`.
+    {"toml++/impl/parser.inl", 2345, "is_decimal_digit(*cp)"},
+};
+
+bool known_toml_bug_hit = false;  // set by the handler, per input
+
+void on_toml_assert(const char* expr, const char* file, int line) {
+  const std::string_view f(file);
+  for (const auto& k : kKnownTomlAsserts)
+    if (line == k.line && std::string_view(expr) == k.what &&
+        f.size() >= std::strlen(k.file_suffix) &&
+        f.substr(f.size() - std::strlen(k.file_suffix)) == k.file_suffix) {
+      known_toml_bug_hit = true;
+      return;
+    }
+  std::fprintf(stderr, "%s:%d: toml++ assertion failed: %s\n", file, line, expr);
+  std::abort();
 }
 
-/// Known toml++ bug, not afsim's: toml++ 3.3.0 (Debian 12) calls parser::parse_key() on a table
-/// header whose first key character is neither a bare-key character nor a quote (`[+a]`, `[#]`,
-/// `[[[1]]]`, `[` then a line break), which violates its TOML_ASSERT_ASSUME precondition: an
-/// assert abort in this build (toml++ compiled without NDEBUG), formally undefined behaviour in
-/// NDEBUG builds, where the Debian library in practice reports a syntax error. Fixed upstream in
-/// marzer/tomlplusplus pull request 301. Documents with such a header line are skipped so that
-/// the fuzzer can get past it; drop this check once the Debian package has the fix.
-bool hits_toml_table_header_bug(std::string_view text) {
-  if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);  // the reader skips a BOM
-  for (std::size_t start = 0; start < text.size();) {
-    const std::size_t nl = std::min(text.find('\n', start), text.size());
-    std::string_view line = text.substr(start, nl - start);
-    start = nl + 1;
-    auto skip_blank = [&line] {
-      const std::size_t n = line.find_first_not_of(" \t");
-      line.remove_prefix(n == std::string_view::npos ? line.size() : n);
-      return n != 0;
-    };
-    skip_blank();
-    if (line.empty() || line.front() != '[') continue;
-    line.remove_prefix(1);
-    const bool blank = skip_blank();
-    if (!line.empty() && line.front() == '[') {
-      if (blank) continue;  // `[ [`: toml++ reports an error before parse_key()
-      line.remove_prefix(1);
-      skip_blank();
-    }
-    // A line break or the end right after the brackets also reaches parse_key() (`[\n`), except
-    // at the very end of the document, which toml++ checks first.
-    if (line.empty()) {
-      if (nl < text.size()) return true;
-      continue;
-    }
-    if (line.front() != ']' && !is_key_start(line.front())) return true;
-  }
-  return false;
-}
-
-/// Known toml++ bug, not afsim's: in toml++ 3.3.0 is_non_ascii_horizontal_whitespace() reaches
-/// TOML_UNREACHABLE (__builtin_unreachable: undefined behaviour in every build) for the code
-/// points U+00A1-U+0499, U+2F6E-U+3367 (except U+3000) and U+FC06-U+FEFE, e.g. when one follows
-/// a bare key (`V0_mlé = 1`). Upstream marzer/tomlplusplus issues 190 and 295, fixed by pull
-/// request 305. Documents containing such a code point anywhere are skipped (a conservative
-/// test: UTF-8 sequences decoded leniently); drop this once the Debian package has the fix.
+/// Undefined behaviour that no hook can intercept: is_non_ascii_horizontal_whitespace() reaches
+/// TOML_UNREACHABLE (__builtin_unreachable, in every build) for the code points U+00A1-U+0499,
+/// U+2F6E-U+3367 (except U+3000) and U+FC06-U+FEFE, e.g. when one follows a bare key
+/// (`V0_mlé = 1`); upstream marzer/tomlplusplus issues 190 and 295, fixed by pull request 305.
+/// Documents containing such a code point anywhere are skipped (a conservative test: UTF-8
+/// sequences decoded leniently).
 bool hits_toml_whitespace_bug(std::string_view text) {
   auto cont = [&text](std::size_t i) {
     return i < text.size() && (static_cast<unsigned char>(text[i]) & 0xC0) == 0x80;
@@ -128,10 +123,6 @@ bool hits_toml_whitespace_bug(std::string_view text) {
   return false;
 }
 
-bool hits_known_toml_bug(std::string_view text) {
-  return hits_toml_table_header_bug(text) || hits_toml_whitespace_bug(text);
-}
-
 [[noreturn]] void fail(const char* what, const std::string& detail) {
   std::fprintf(stderr, "fuzz_config: %s\n%s\n", what, detail.c_str());
   std::abort();
@@ -144,10 +135,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   std::string_view config;
   afsim::ConfigRequest request;
   split_input(input, config, request.overrides);
-  // Inputs that would only reproduce the two known toml++ bugs above are skipped.
-  if (hits_known_toml_bug(config)) return 0;
+  // Inputs that would only reproduce the known toml++ undefined behaviour are skipped.
+  if (hits_toml_whitespace_bug(config)) return 0;
   for (const auto& o : request.overrides)
-    if (hits_known_toml_bug(o)) return 0;
+    if (hits_toml_whitespace_bug(o)) return 0;
+  afsim::fuzz::toml_assert_handler = on_toml_assert;
+  known_toml_bug_hit = false;
 
   afsim::Parameters p;
   try {
@@ -155,6 +148,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   } catch (const afsim::ConfigError&) {
     return 0;  // rejected input: the expected failure
   }
+  if (known_toml_bug_hit) return 0;  // accepted only because toml++ went past its precondition
 
   const std::string dump = afsim::parameters_to_toml(p);
   try {

@@ -492,13 +492,22 @@ TEST_F(ConfigLoader, FuzzDictionaryHasEveryKey) {
     EXPECT_NE(dict.find("\n\"" + k + "\"\n"), std::string::npos) << k << " not in fuzz/config.dict";
 }
 
-// Inputs that reach two known toml++ 3.3.0 bugs (fuzz/README.md): an assertion in debug builds
+// Inputs that reach known toml++ 3.3.0 bugs (fuzz/README.md): an assertion in debug builds
 // and undefined behaviour in release builds, but the Debian library afsim links reports syntax
 // errors, as a fixed toml++ does.
 TEST_F(ConfigLoader, TableHeaderWithBadKeyStartIsASyntaxError) {
   for (const char* header : {"[+a]", "[#]", "[[[1]]]", "[ =]", "[\nx]"})
     expect_error(based(std::string(header) + "\nC_ml_per_mmHg = 1.6\n"),
                  {":2", "TOML syntax error"});
+}
+
+TEST_F(ConfigLoader, CloseBraceAsArrayValueIsASyntaxError) {
+  for (const char* value : {"[}", "[1, }", "[\n# c\n}"})
+    expect_error(based(std::string("[heart.lv]\nV0_ml = ") + value + "\n"), {"TOML syntax error"});
+}
+
+TEST_F(ConfigLoader, DateTimeWithoutTimeAfterTIsASyntaxError) {
+  expect_error(based("[heart.lv]\nV0_ml = 1979-05-27T:\n"), {":3", "TOML syntax error"});
 }
 
 TEST_F(ConfigLoader, NonAsciiAfterABareKeyIsASyntaxError) {
