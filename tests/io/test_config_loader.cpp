@@ -265,6 +265,24 @@ TEST_F(ConfigLoader, ParametersToTomlRoundTripsAwkwardDoubles) {
   EXPECT_EQ(back.simulation.seed, 9000000000000000000u);
 }
 
+TEST_F(ConfigLoader, ParametersToTomlEscapesTheName) {
+  // Found by fuzz/fuzz_config (corpus/config/regression-name-with-quote.toml): the name was
+  // written between quotes unescaped, so `name = '"'` dumped a document that did not load.
+  for (const std::string name_line :
+       {"name = '\"'", "name = 'a\"b\\c'", "name = \"tab\\there\\nnew\\r\\u0001\\u007F\\u00e9\"",
+        "name = \"\"", "name = '''multi\nline'''"}) {
+    SCOPED_TRACE(name_line);
+    const Parameters p = load_parameters(file_request("base = \"nsr\"\n" + name_line + "\n"));
+    const std::string dump = parameters_to_toml(p);
+    Parameters back;
+    ASSERT_NO_THROW(back = load_parameters(file_request(dump))) << dump;
+    EXPECT_EQ(back.preset, p.preset);
+    EXPECT_EQ(parameters_to_toml(back), dump);
+  }
+  const Parameters q = load_parameters(file_request("base = \"nsr\"\nname = 'a\"b\\c\td'\n"));
+  EXPECT_EQ(lines_of(parameters_to_toml(q))[1], "name = \"a\\\"b\\\\c\\td\"");
+}
+
 TEST_F(ConfigLoader, ParameterKeysAreUniqueAndAllDumped) {
   const auto keys = parameter_keys();
   ASSERT_FALSE(keys.empty());

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <map>
 #include <set>
@@ -254,6 +255,46 @@ struct KeyCollector {
   }
 };
 
+/// `s` as a TOML basic string: quotes, backslashes and control characters escaped, so that a
+/// name such as `a"b` (legal in a TOML literal string) is written back loadable.
+std::string toml_basic_string(std::string_view s) {
+  std::string out = "\"";
+  for (const char c : s) {
+    switch (c) {
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\b':
+        out += "\\b";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\f':
+        out += "\\f";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
+      default:
+        if (const auto u = static_cast<unsigned char>(c); u < 0x20 || u == 0x7F) {
+          char buf[8];
+          std::snprintf(buf, sizeof buf, "\\u%04X", static_cast<unsigned>(u));
+          out += buf;
+        } else {
+          out += c;
+        }
+    }
+  }
+  return out + '"';
+}
+
 struct TomlWriter {
   std::ostringstream os;
   std::string section;
@@ -324,7 +365,7 @@ std::vector<std::string> parameter_keys() {
 
 std::string parameters_to_toml(const Parameters& p) {
   TomlWriter w;
-  w.os << "# afsim resolved parameter set\nname = \"" << p.preset << "\"\n";
+  w.os << "# afsim resolved parameter set\nname = " << toml_basic_string(p.preset) << '\n';
   visit_parameters(p, w);
   return w.os.str();
 }
