@@ -424,6 +424,25 @@ TEST_F(ConfigLoader, AfHeartRateMustBeInsideTheEmgRange) {
       load_parameters(with_overrides({"rhythm.kind = \"fixed\"", "rhythm.hr_bpm = 170"})));
 }
 
+TEST_F(ConfigLoader, AfRateLawAdmissibleAtNoHeartRateIsAConfigError) {
+  // Found by fuzz/fuzz_config (corpus/config/regression-af-rate-law-admits-no-hr.toml): the
+  // std::invalid_argument of emg_admissible_hr_range_bpm escaped load_parameters.
+  const ConfigRequest r = based("[rhythm]\naf_gamma_slope_per_s2 = -17\n");
+  expect_error(r, {r.file->string(), "rhythm.af_cv", "af_gamma_slope_per_s2",
+                   "af_gamma_intercept_per_s", "admissible at no heart rate"});
+  expect_error(
+      with_overrides({"rhythm.af_gamma_slope_per_s2 = 0", "rhythm.af_gamma_intercept_per_s = -1"}),
+      {"af_gamma_slope_per_s2", "admissible at no heart rate"});
+  expect_error(with_overrides({"rhythm.af_cv = 0.05"}),
+               {"rhythm.af_cv", "cv 0.05", "admissible at no heart rate"});
+  expect_error(with_overrides({"rhythm.af_gamma_slope_per_s2 = -1e308",
+                               "rhythm.af_gamma_intercept_per_s = 1e308"}),
+               {"admissible at no heart rate"});
+  // Only the AF rhythm uses the rate law.
+  EXPECT_NO_THROW(load_parameters(
+      with_overrides({"rhythm.kind = \"nsr\"", "rhythm.af_gamma_slope_per_s2 = -17"})));
+}
+
 TEST_F(ConfigLoader, RefractoryFloorMustBeBelowMeanRr) {
   expect_error(
       with_overrides({"rhythm.kind = \"fixed\"", "rhythm.hr_bpm = 250", "rhythm.rr_min_s = 0.3"}),

@@ -452,8 +452,18 @@ void validate_parameters(const Parameters& p) {
         "leaflet angle)");
   const double mean_rr = 60.0 / p.rhythm.hr_bpm;
   if (p.rhythm.kind == RhythmKind::af) {
-    const auto [lo, hi] = emg_admissible_hr_range_bpm(
-        p.rhythm.af_cv, p.rhythm.af_gamma_slope_per_s2, p.rhythm.af_gamma_intercept_per_s);
+    std::pair<double, double> range;
+    try {
+      range = emg_admissible_hr_range_bpm(p.rhythm.af_cv, p.rhythm.af_gamma_slope_per_s2,
+                                          p.rhythm.af_gamma_intercept_per_s);
+    } catch (const std::invalid_argument& e) {
+      // A rate law admissible at no heart rate is a config error like any other.
+      throw ConfigError(
+          "rhythm.af_cv, af_gamma_slope_per_s2 and af_gamma_intercept_per_s admit no AF heart "
+          "rate: " +
+          std::string(e.what()));
+    }
+    const auto [lo, hi] = range;
     if (!(p.rhythm.hr_bpm > lo && p.rhythm.hr_bpm < hi)) {
       std::ostringstream os;
       os.precision(4);
