@@ -77,6 +77,8 @@ constexpr KnownTomlAssert kKnownTomlAsserts[] = {
     {"toml++/impl/parser.inl", 2549, "!is_value_terminator(*cp)"},
     // parse_date_time() calls parse_time() on a non-digit after the 'T': `m = 1979-05-27T:`.
     {"toml++/impl/parser.inl", 2345, "is_decimal_digit(*cp)"},
+    // parse_value() scans a date followed by a space and a digit as one value: `a = 1979-02-27 0`.
+    {"toml++/impl/parser.inl", 2636, "!is_value_terminator(*cp)"},
 };
 
 bool known_toml_bug_hit = false;  // set by the handler, per input

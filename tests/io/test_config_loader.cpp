@@ -543,8 +543,9 @@ TEST_F(ConfigLoader, CloseBraceAsArrayValueIsASyntaxError) {
     expect_error(based(std::string("[heart.lv]\nV0_ml = ") + value + "\n"), {"TOML syntax error"});
 }
 
-TEST_F(ConfigLoader, DateTimeWithoutTimeAfterTIsASyntaxError) {
+TEST_F(ConfigLoader, MalformedDateTimesAreSyntaxErrors) {
   expect_error(based("[heart.lv]\nV0_ml = 1979-05-27T:\n"), {":3", "TOML syntax error"});
+  expect_error(based("[heart.lv]\nV0_ml = 1979-02-27 0\n"), {":3", "TOML syntax error"});
 }
 
 TEST_F(ConfigLoader, NonAsciiAfterABareKeyIsASyntaxError) {
