@@ -30,6 +30,7 @@ RunSummary run_simulation(const Parameters& p, const RunOptions& opt) {
   out.transient_beats = p.simulation.transient_beats;
   out.beats = p.simulation.beats;
   out.volume_initial_ml = integ.circulation().total_volume_ml(integ.state().data());
+  if (opt.on_simulated_beat) opt.on_simulated_beat(0, out.volume_initial_ml);
 
   const std::int64_t total = p.simulation.transient_beats + p.simulation.beats;
   std::array<RunningStats, kIndexCount> per_beat;
@@ -56,9 +57,10 @@ RunSummary run_simulation(const Parameters& p, const RunOptions& opt) {
           relative_change(now, previous_onset) < p.simulation.steady_state_tolerance)
         out.steady_state_beat = started;
       previous_onset = now;
-      out.volume_max_drift_ml = std::fmax(
-          out.volume_max_drift_ml,
-          std::fabs(integ.circulation().total_volume_ml(now.data()) - out.volume_initial_ml));
+      const double volume = integ.circulation().total_volume_ml(now.data());
+      out.volume_max_drift_ml =
+          std::fmax(out.volume_max_drift_ml, std::fabs(volume - out.volume_initial_ml));
+      if (opt.on_simulated_beat) opt.on_simulated_beat(started, volume);
     } else {
       integ.finish(done);
     }

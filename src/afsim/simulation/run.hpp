@@ -35,6 +35,10 @@ struct RunOptions {
   double trace_dt_s = 1e-3;
   std::function<void(const BeatRecord&)> on_beat;  ///< every collected beat
   std::function<void(std::int64_t done, std::int64_t total)> on_progress;
+  /// Once before the first beat (simulated = 0, the initial volume), then after every simulated
+  /// beat (transient, collected and the one or two that complete the last collected beat):
+  /// beats simulated so far and the total blood volume [ml] at the onset of the next beat.
+  std::function<void(std::int64_t simulated, double volume_ml)> on_simulated_beat;
   const std::atomic<bool>* cancel = nullptr;
 };
 
