@@ -9,3 +9,7 @@ endforeach()
 # Whole-run benchmark (BENCHMARKS.md): its own program, with the RK4 speed baseline.
 add_executable(afsim_bench afsim_bench.cpp rk4_baseline.cpp)
 target_link_libraries(afsim_bench PRIVATE afsim_core CLI11::CLI11)
+
+# Soak test (BENCHMARKS.md "Soak"): one long run reported in blocks of beats.
+add_executable(afsim_soak afsim_soak.cpp)
+target_link_libraries(afsim_soak PRIVATE afsim_core CLI11::CLI11)

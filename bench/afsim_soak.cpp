@@ -1,0 +1,268 @@
+// afsim_soak: one long run through run_simulation, reported in blocks of beats, to show that
+// speed, memory and blood volume stay flat over 10^6 beats (BENCHMARKS.md "Soak").
+//
+// Defaults: preset anselmino2015-af at 75 bpm, 1 000 000 beats, no transient, blocks of
+// 10 000 beats, single thread. The run is ONE run_simulation call; RunOptions::
+// on_simulated_beat reports every simulated beat with the total blood volume, and a block ends
+// at every multiple of --block beats (the last one may be shorter). Per block: beats done, wall
+// ms/beat of the block, total blood volume, its drift relative to the initial volume, and the
+// process's VmRSS and VmHWM (peak RSS) from /proc/self/status.
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <ctime>
+#include <exception>
+#include <fstream>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "afsim/io/config_loader.hpp"
+#include "afsim/simulation/run.hpp"
+#include "afsim/version.hpp"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct Options {
+  std::string preset = "anselmino2015-af";
+  std::vector<std::string> sets;
+  double hr = 75;
+  std::int64_t beats = 1000000;
+  std::int64_t transient = 0;
+  std::int64_t block = 10000;
+  std::string csv;
+};
+
+struct Block {
+  std::int64_t beats = 0;  ///< simulated beats at the end of the block
+  double ms_per_beat = 0;
+  double volume_ml = 0;
+  double rel_drift = 0;  ///< (volume - initial) / initial
+  long rss_kb = 0, hwm_kb = 0;
+};
+
+std::string trim(std::string s) {
+  const auto b = s.find_first_not_of(" \t");
+  const auto e = s.find_last_not_of(" \t\n");
+  return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
+}
+
+std::string cpu_model() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("model name", 0) == 0) return trim(line.substr(line.find(':') + 1));
+  return "unknown CPU";
+}
+
+int cpu_count() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  int n = 0;
+  while (std::getline(in, line))
+    if (line.rfind("processor", 0) == 0) ++n;
+  return n;
+}
+
+std::string load_average() {
+  std::ifstream in("/proc/loadavg");
+  double a = 0, b = 0, c = 0;
+  if (!(in >> a >> b >> c)) return "n/a";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.2f %.2f %.2f", a, b, c);
+  return buf;
+}
+
+std::string utc_now() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M:%S UTC", &tm);
+  return buf;
+}
+
+std::string command_line(int argc, char** argv) {
+  std::string s;
+  for (int i = 0; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (i) s += ' ';
+    if (a.find_first_of(" \t\"'") != std::string::npos)
+      s += "'" + a + "'";
+    else
+      s += a;
+  }
+  return s;
+}
+
+/// VmRSS and VmHWM of this process [kB] from /proc/self/status (0 if unavailable).
+void read_rss_kb(long& rss, long& hwm) {
+  rss = hwm = 0;
+  std::ifstream in("/proc/self/status");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("VmRSS:", 0) == 0) rss = std::stol(line.substr(6));
+    if (line.rfind("VmHWM:", 0) == 0) hwm = std::stol(line.substr(6));
+  }
+}
+
+double mb(long kb) { return static_cast<double>(kb) / 1024.0; }
+
+std::string fmt(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+afsim::Parameters load(const Options& o) {
+  afsim::ConfigRequest req;
+  req.preset = o.preset;
+  req.overrides.push_back("rhythm.hr_bpm = " + fmt("%.17g", o.hr));
+  req.overrides.push_back("simulation.beats = " + std::to_string(o.beats));
+  req.overrides.push_back("simulation.transient_beats = " + std::to_string(o.transient));
+  for (const auto& s : o.sets) req.overrides.push_back(s);
+  return afsim::load_parameters(req);
+}
+
+int soak(const Options& o, int argc, char** argv) {
+  const afsim::Parameters p = load(o);
+  const std::int64_t total = p.simulation.transient_beats + p.simulation.beats;
+  const std::string command = command_line(argc, argv);
+  const std::string hardware = cpu_model() + ", " + std::to_string(cpu_count()) +
+                               " logical CPUs (" +
+                               std::to_string(std::thread::hardware_concurrency()) + " usable)";
+
+  std::unique_ptr<std::ofstream> csv;
+  if (!o.csv.empty()) {
+    csv = std::make_unique<std::ofstream>(o.csv, std::ios::trunc);
+    if (!*csv) {
+      std::fprintf(stderr, "afsim_soak: cannot write %s\n", o.csv.c_str());
+      return 2;
+    }
+    *csv << "# afsim_soak, afsim " << afsim::kVersion << ", " << utc_now() << "\n# command "
+         << command << "\n# hardware " << hardware << "\n"
+         << "beats,ms_per_beat,volume_ml,rel_drift,vmrss_kb,vmhwm_kb\n";
+  }
+
+  std::printf(
+      "afsim_soak: long-run soak (BENCHMARKS.md \"Soak\")\n"
+      "  version   afsim %s\n  date      %s\n  command   %s\n"
+      "  hardware  %s, load average %s at start\n"
+      "  preset    %s, rhythm %s, HR %g bpm, seed %llu, %lld beats (%lld transient + %lld "
+      "collected) in blocks of %lld, single thread\n",
+      afsim::kVersion, utc_now().c_str(), command.c_str(), hardware.c_str(), load_average().c_str(),
+      o.preset.c_str(), afsim::to_string(p.rhythm.kind), p.rhythm.hr_bpm,
+      static_cast<unsigned long long>(p.simulation.seed), static_cast<long long>(total),
+      static_cast<long long>(p.simulation.transient_beats),
+      static_cast<long long>(p.simulation.beats), static_cast<long long>(o.block));
+  for (const auto& s : o.sets) std::printf("  --set     %s\n", s.c_str());
+  std::printf(
+      "  beats = simulated beats so far; ms/beat = wall ms of the block / its beats; rel_drift = "
+      "(volume - initial) / initial;\n  VmRSS, VmHWM (peak RSS) of this process from "
+      "/proc/self/status at the end of the block\n\n");
+  std::printf("%10s %9s %12s %11s %9s %9s\n", "beats", "ms/beat", "volume_ml", "rel_drift",
+              "VmRSS_MB", "VmHWM_MB");
+  std::fflush(stdout);
+
+  std::vector<Block> blocks;
+  double v0 = 0, max_drift = 0;
+  std::int64_t max_drift_beat = 0, block_start_beat = 0;
+  Clock::time_point block_start;
+
+  afsim::RunOptions opt;
+  opt.on_simulated_beat = [&](std::int64_t n, double volume) {
+    if (n == 0) {
+      v0 = volume;
+      block_start = Clock::now();
+      return;
+    }
+    const double drift = (volume - v0) / v0;
+    if (std::fabs(drift) > max_drift) max_drift = std::fabs(drift), max_drift_beat = n;
+    // The one or two beats simulated after `total` only complete the last collected beat.
+    if (n > total || (n % o.block != 0 && n != total)) return;
+    const Clock::time_point now = Clock::now();
+    Block b;
+    b.beats = n;
+    b.ms_per_beat = std::chrono::duration<double, std::milli>(now - block_start).count() /
+                    static_cast<double>(n - block_start_beat);
+    b.volume_ml = volume;
+    b.rel_drift = drift;
+    read_rss_kb(b.rss_kb, b.hwm_kb);
+    std::printf("%10lld %9.3f %12.6f %+11.3e %9.1f %9.1f\n", static_cast<long long>(b.beats),
+                b.ms_per_beat, b.volume_ml, b.rel_drift, mb(b.rss_kb), mb(b.hwm_kb));
+    std::fflush(stdout);
+    if (csv) {
+      *csv << b.beats << ',' << fmt("%.6f", b.ms_per_beat) << ',' << fmt("%.9f", b.volume_ml) << ','
+           << fmt("%.6e", b.rel_drift) << ',' << b.rss_kb << ',' << b.hwm_kb << '\n';
+      csv->flush();
+    }
+    blocks.push_back(b);
+    block_start_beat = n;
+    block_start = Clock::now();  // the printing above is not part of the next block
+  };
+  const afsim::RunSummary s = afsim::run_simulation(p, opt);
+
+  const Block& first = blocks.front();
+  const Block& last = blocks.back();
+  const double nb = static_cast<double>(total);
+  std::printf(
+      "\nSummary (%zu blocks)\n"
+      "  initial blood volume    %.6f ml, final %.6f ml\n"
+      "  max |relative drift|    %.3e (at beat %lld; run_simulation's volume_max_drift_ml / "
+      "initial = %.3e)\n"
+      "  VmRSS                   first block %.1f MB, last block %.1f MB (last/first %.3f); "
+      "VmHWM at end %.1f MB\n"
+      "  ms/beat                 first block %.3f, last block %.3f (last/first %.3f); whole "
+      "run %.3f (wall %.1f s)\n"
+      "  solver per beat         %.1f steps, %.1f RHS, %.1f Jacobians, %.1f events\n"
+      "  incomplete beats        %lld\n"
+      "  load average at end     %s\n",
+      blocks.size(), s.volume_initial_ml, s.volume_final_ml, max_drift,
+      static_cast<long long>(max_drift_beat), s.volume_max_drift_ml / s.volume_initial_ml,
+      mb(first.rss_kb), mb(last.rss_kb),
+      static_cast<double>(last.rss_kb) / static_cast<double>(std::max(first.rss_kb, 1L)),
+      mb(last.hwm_kb), first.ms_per_beat, last.ms_per_beat, last.ms_per_beat / first.ms_per_beat,
+      1e3 * s.wall_seconds / nb, s.wall_seconds, static_cast<double>(s.solver.steps) / nb,
+      static_cast<double>(s.solver.rhs_evaluations) / nb,
+      static_cast<double>(s.solver.jacobian_evaluations) / nb,
+      static_cast<double>(s.solver.events) / nb, static_cast<long long>(s.incomplete_beats),
+      load_average().c_str());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"afsim_soak: one long run reported in blocks (ms/beat, blood volume drift, RSS)"};
+  Options o;
+  app.add_option("--preset", o.preset, "parameter set")->capture_default_str();
+  app.add_option("--set", o.sets, "KEY=VALUE override, as afsim --set (repeatable)");
+  app.add_option("--hr", o.hr, "mean heart rate [bpm]")->capture_default_str();
+  // The loader checks the simulation ranges again ([1, 1e8] and [0, 1e6]).
+  app.add_option("--beats", o.beats, "collected beats")
+      ->capture_default_str()
+      ->check(CLI::Range(std::int64_t{1}, std::int64_t{100000000}));
+  app.add_option("--transient", o.transient, "transient beats before them (counted in blocks)")
+      ->capture_default_str()
+      ->check(CLI::Range(std::int64_t{0}, std::int64_t{1000000}));
+  app.add_option("--block", o.block, "beats per reported block")
+      ->capture_default_str()
+      ->check(CLI::Range(std::int64_t{1}, std::int64_t{100000000}));
+  app.add_option("--csv", o.csv, "also write the blocks to this CSV file");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    return soak(o, argc, argv);
+  } catch (const afsim::ConfigError& e) {
+    std::fprintf(stderr, "afsim_soak: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "afsim_soak: %s\n", e.what());
+    return 1;
+  }
+}
