@@ -62,8 +62,8 @@ void split_input(std::string_view input, std::string_view& config,
 // describes them. Precondition violations: toml++'s internal assertions reach the handler
 // below (fuzz/toml_assert_hook.hpp). Listed ones (by file and line of the installed headers, so
 // that a new toml++ version fails loudly and gets re-checked) are let through: the parser goes
-// on as in the Debian library, which is built without assertions, and the input is not
-// counted. Any other assertion aborts.
+// on as in the Debian library, which is built without assertions, and must then reject the
+// document with a syntax error, as that library does. Any other assertion aborts.
 struct KnownTomlAssert {
   const char* file_suffix;
   int line;
@@ -147,10 +147,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   afsim::Parameters p;
   try {
     p = afsim::load_parameters_from_text(config, "fuzz.toml", request);
-  } catch (const afsim::ConfigError&) {
+  } catch (const afsim::ConfigError& e) {
+    if (known_toml_bug_hit &&
+        std::string_view(e.what()).find("TOML syntax error") == std::string_view::npos)
+      fail("toml++ did not reject a document after a known precondition violation",
+           std::string(e.what()) + "\n" + std::string(input));
     return 0;  // rejected input: the expected failure
   }
-  if (known_toml_bug_hit) return 0;  // accepted only because toml++ went past its precondition
+  if (known_toml_bug_hit)
+    fail("toml++ accepted a document after a known precondition violation", std::string(input));
 
   const std::string dump = afsim::parameters_to_toml(p);
   try {
