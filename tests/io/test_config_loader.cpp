@@ -265,6 +265,24 @@ TEST_F(ConfigLoader, ParametersToTomlRoundTripsAwkwardDoubles) {
   EXPECT_EQ(back.simulation.seed, 9000000000000000000u);
 }
 
+TEST_F(ConfigLoader, ParametersToTomlEscapesTheName) {
+  // Found by fuzz/fuzz_config (corpus/config/regression-name-with-quote.toml): the name was
+  // written between quotes unescaped, so `name = '"'` dumped a document that did not load.
+  for (const std::string name_line :
+       {"name = '\"'", "name = 'a\"b\\c'", "name = \"tab\\there\\nnew\\r\\u0001\\u007F\\u00e9\"",
+        "name = \"\"", "name = '''multi\nline'''"}) {
+    SCOPED_TRACE(name_line);
+    const Parameters p = load_parameters(file_request("base = \"nsr\"\n" + name_line + "\n"));
+    const std::string dump = parameters_to_toml(p);
+    Parameters back;
+    ASSERT_NO_THROW(back = load_parameters(file_request(dump))) << dump;
+    EXPECT_EQ(back.preset, p.preset);
+    EXPECT_EQ(parameters_to_toml(back), dump);
+  }
+  const Parameters q = load_parameters(file_request("base = \"nsr\"\nname = 'a\"b\\c\td'\n"));
+  EXPECT_EQ(lines_of(parameters_to_toml(q))[1], "name = \"a\\\"b\\\\c\\td\"");
+}
+
 TEST_F(ConfigLoader, ParameterKeysAreUniqueAndAllDumped) {
   const auto keys = parameter_keys();
   ASSERT_FALSE(keys.empty());
@@ -406,6 +424,25 @@ TEST_F(ConfigLoader, AfHeartRateMustBeInsideTheEmgRange) {
       load_parameters(with_overrides({"rhythm.kind = \"fixed\"", "rhythm.hr_bpm = 170"})));
 }
 
+TEST_F(ConfigLoader, AfRateLawAdmissibleAtNoHeartRateIsAConfigError) {
+  // Found by fuzz/fuzz_config (corpus/config/regression-af-rate-law-admits-no-hr.toml): the
+  // std::invalid_argument of emg_admissible_hr_range_bpm escaped load_parameters.
+  const ConfigRequest r = based("[rhythm]\naf_gamma_slope_per_s2 = -17\n");
+  expect_error(r, {r.file->string(), "rhythm.af_cv", "af_gamma_slope_per_s2",
+                   "af_gamma_intercept_per_s", "admissible at no heart rate"});
+  expect_error(
+      with_overrides({"rhythm.af_gamma_slope_per_s2 = 0", "rhythm.af_gamma_intercept_per_s = -1"}),
+      {"af_gamma_slope_per_s2", "admissible at no heart rate"});
+  expect_error(with_overrides({"rhythm.af_cv = 0.05"}),
+               {"rhythm.af_cv", "cv 0.05", "admissible at no heart rate"});
+  expect_error(with_overrides({"rhythm.af_gamma_slope_per_s2 = -1e308",
+                               "rhythm.af_gamma_intercept_per_s = 1e308"}),
+               {"admissible at no heart rate"});
+  // Only the AF rhythm uses the rate law.
+  EXPECT_NO_THROW(load_parameters(
+      with_overrides({"rhythm.kind = \"nsr\"", "rhythm.af_gamma_slope_per_s2 = -17"})));
+}
+
 TEST_F(ConfigLoader, RefractoryFloorMustBeBelowMeanRr) {
   expect_error(
       with_overrides({"rhythm.kind = \"fixed\"", "rhythm.hr_bpm = 250", "rhythm.rr_min_s = 0.3"}),
@@ -448,6 +485,73 @@ TEST_F(ConfigLoader, DirectoryAsConfigFileIsAReadError) {
   ConfigRequest r;
   r.file = root_;
   expect_error(r, {root_.string(), "cannot read config file"});
+}
+
+// ---------------------------------------------------------------------------------------------
+// load_parameters_from_text (the in-memory form of --config, used by fuzz/fuzz_config.cpp)
+
+TEST_F(ConfigLoader, TextLoadsLikeTheSameFile) {
+  const std::string text =
+      "base = \"nsr\"\n[rhythm]\nhr_bpm = 90.0\n[heart.lv]\nE_passive_mmHg_per_ml = 0.1\n";
+  ConfigRequest r = file_request(text);
+  r.overrides = {"rhythm.hr_bpm = 95", "heart.lv.V0_ml = 3.0"};
+  ConfigRequest t;
+  t.overrides = r.overrides;
+  const Parameters from_file = load_parameters(r);
+  const Parameters from_text = load_parameters_from_text(text, "inline.toml", t);
+  EXPECT_EQ(parameters_to_toml(from_text), parameters_to_toml(from_file));
+  EXPECT_DOUBLE_EQ(from_text.rhythm.hr_bpm, 95.0);
+  // Without base or name the source name stands for the file name, as the path does.
+  EXPECT_EQ(load_parameters_from_text(parameters_to_toml(from_text), "x.toml").preset, "nsr");
+  ConfigRequest p;
+  p.preset = "nsr";
+  EXPECT_EQ(load_parameters_from_text("[rhythm]\nhr_bpm = 80.0\n", "x.toml", p).rhythm.kind,
+            RhythmKind::nsr);
+}
+
+TEST_F(ConfigLoader, TextErrorsNameTheSource) {
+  try {
+    load_parameters_from_text("base = \"nsr\"\n[heart.lv]\nV0_ml = -1.0\n", "inline.toml");
+    ADD_FAILURE() << "no ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("inline.toml:3"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(load_parameters_from_text("", "empty.toml"), ConfigError);  // every key missing
+  ConfigRequest r;
+  r.file = "some.toml";
+  EXPECT_THROW(load_parameters_from_text("base = \"nsr\"\n", "x.toml", r), std::invalid_argument);
+}
+
+TEST_F(ConfigLoader, FuzzDictionaryHasEveryKey) {
+  const std::string dict = read_text(fs::path(AFSIM_SOURCE_DIR) / "fuzz" / "config.dict");
+  ASSERT_FALSE(dict.empty());
+  for (const auto& k : parameter_keys())
+    EXPECT_NE(dict.find("\n\"" + k + "\"\n"), std::string::npos) << k << " not in fuzz/config.dict";
+}
+
+// Inputs that reach known toml++ 3.3.0 bugs (fuzz/README.md): an assertion in debug builds
+// and undefined behaviour in release builds, but the Debian library afsim links reports syntax
+// errors, as a fixed toml++ does.
+TEST_F(ConfigLoader, TableHeaderWithBadKeyStartIsASyntaxError) {
+  for (const char* header : {"[+a]", "[#]", "[[[1]]]", "[ =]", "[\nx]"})
+    expect_error(based(std::string(header) + "\nC_ml_per_mmHg = 1.6\n"),
+                 {":2", "TOML syntax error"});
+}
+
+TEST_F(ConfigLoader, CloseBraceAsArrayValueIsASyntaxError) {
+  for (const char* value : {"[}", "[1, }", "[\n# c\n}"})
+    expect_error(based(std::string("[heart.lv]\nV0_ml = ") + value + "\n"), {"TOML syntax error"});
+}
+
+TEST_F(ConfigLoader, MalformedDateTimesAreSyntaxErrors) {
+  expect_error(based("[heart.lv]\nV0_ml = 1979-05-27T:\n"), {":3", "TOML syntax error"});
+  expect_error(based("[heart.lv]\nV0_ml = 1979-02-27 0\n"), {":3", "TOML syntax error"});
+}
+
+TEST_F(ConfigLoader, NonAsciiAfterABareKeyIsASyntaxError) {
+  expect_error(based("[heart.lv]\nE_active_mm\xc3\xa9_per_ml = 2.0\n"),
+               {":3", "TOML syntax error"});
+  expect_error(based("[heart.l\xce\xb1]\nV0_ml = 2.0\n"), {":2", "TOML syntax error"});
 }
 
 // ---------------------------------------------------------------------------------------------

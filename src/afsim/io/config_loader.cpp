@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <map>
 #include <set>
@@ -254,6 +255,46 @@ struct KeyCollector {
   }
 };
 
+/// `s` as a TOML basic string: quotes, backslashes and control characters escaped, so that a
+/// name such as `a"b` (legal in a TOML literal string) is written back loadable.
+std::string toml_basic_string(std::string_view s) {
+  std::string out = "\"";
+  for (const char c : s) {
+    switch (c) {
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\b':
+        out += "\\b";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\f':
+        out += "\\f";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
+      default:
+        if (const auto u = static_cast<unsigned char>(c); u < 0x20 || u == 0x7F) {
+          char buf[8];
+          std::snprintf(buf, sizeof buf, "\\u%04X", static_cast<unsigned>(u));
+          out += buf;
+        } else {
+          out += c;
+        }
+    }
+  }
+  return out + '"';
+}
+
 struct TomlWriter {
   std::ostringstream os;
   std::string section;
@@ -324,25 +365,26 @@ std::vector<std::string> parameter_keys() {
 
 std::string parameters_to_toml(const Parameters& p) {
   TomlWriter w;
-  w.os << "# afsim resolved parameter set\nname = \"" << p.preset << "\"\n";
+  w.os << "# afsim resolved parameter set\nname = " << toml_basic_string(p.preset) << '\n';
   visit_parameters(p, w);
   return w.os.str();
 }
 
-Parameters load_parameters(const ConfigRequest& req) {
+namespace {
+
+/// The one loading path: `file_text` is the config file's contents (named `file_name` in
+/// messages), or nullopt when there is no config file.
+Parameters load_layers(const ConfigRequest& req, std::optional<std::string_view> file_text,
+                       const std::string& file_name) {
   FlatConfig file_layer;
-  std::string file_name;
-  if (req.file) {
-    file_name = req.file->string();
-    file_layer = parse_toml(read_file(*req.file), file_name);
-  }
+  if (file_text) file_layer = parse_toml(*file_text, file_name);
   std::optional<std::string> base = req.preset;
   if (auto it = file_layer.find("base"); it != file_layer.end()) {
     if (!std::holds_alternative<std::string>(it->second.v))
       throw ConfigError(it->second.origin + ": key 'base' must be a preset name string");
     base = std::get<std::string>(it->second.v);
   }
-  if (!req.file && !base) base = "anselmino2015-af";
+  if (!file_text && !base) base = "anselmino2015-af";
 
   FlatConfig cfg;
   if (base) cfg = resolve_preset(*base);
@@ -373,10 +415,24 @@ Parameters load_parameters(const ConfigRequest& req) {
   try {
     validate_parameters(p);
   } catch (const ConfigError& e) {
-    if (!req.file) throw;
+    if (!file_text) throw;
     throw ConfigError(file_name + ": " + e.what());
   }
   return p;
+}
+
+}  // namespace
+
+Parameters load_parameters(const ConfigRequest& req) {
+  if (!req.file) return load_layers(req, std::nullopt, {});
+  return load_layers(req, read_file(*req.file), req.file->string());
+}
+
+Parameters load_parameters_from_text(std::string_view toml, std::string_view source_name,
+                                     const ConfigRequest& request) {
+  if (request.file)
+    throw std::invalid_argument("load_parameters_from_text: request.file must be empty");
+  return load_layers(request, toml, std::string(source_name));
 }
 
 void validate_parameters(const Parameters& p) {
@@ -396,8 +452,18 @@ void validate_parameters(const Parameters& p) {
         "leaflet angle)");
   const double mean_rr = 60.0 / p.rhythm.hr_bpm;
   if (p.rhythm.kind == RhythmKind::af) {
-    const auto [lo, hi] = emg_admissible_hr_range_bpm(
-        p.rhythm.af_cv, p.rhythm.af_gamma_slope_per_s2, p.rhythm.af_gamma_intercept_per_s);
+    std::pair<double, double> range;
+    try {
+      range = emg_admissible_hr_range_bpm(p.rhythm.af_cv, p.rhythm.af_gamma_slope_per_s2,
+                                          p.rhythm.af_gamma_intercept_per_s);
+    } catch (const std::invalid_argument& e) {
+      // A rate law admissible at no heart rate is a config error like any other.
+      throw ConfigError(
+          "rhythm.af_cv, af_gamma_slope_per_s2 and af_gamma_intercept_per_s admit no AF heart "
+          "rate: " +
+          std::string(e.what()));
+    }
+    const auto [lo, hi] = range;
     if (!(p.rhythm.hr_bpm > lo && p.rhythm.hr_bpm < hi)) {
       std::ostringstream os;
       os.precision(4);
