@@ -39,9 +39,16 @@ struct Options {
   std::string csv;
 };
 
+double cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
+}
+
 struct Block {
   std::int64_t beats = 0;  ///< simulated beats at the end of the block
   double ms_per_beat = 0;
+  double cpu_ms_per_beat = 0;  ///< process CPU time: what the load of other jobs does not change
   double volume_ml = 0;
   double rel_drift = 0;  ///< (volume - initial) / initial
   long rss_kb = 0, hwm_kb = 0;
@@ -147,7 +154,7 @@ int soak(const Options& o, int argc, char** argv) {
     }
     *csv << "# afsim_soak, afsim " << afsim::kVersion << ", " << utc_now() << "\n# command "
          << command << "\n# hardware " << hardware << "\n"
-         << "beats,ms_per_beat,volume_ml,rel_drift,vmrss_kb,vmhwm_kb\n";
+         << "beats,ms_per_beat,cpu_ms_per_beat,volume_ml,rel_drift,vmrss_kb,vmhwm_kb\n";
   }
 
   std::printf(
@@ -163,23 +170,26 @@ int soak(const Options& o, int argc, char** argv) {
       static_cast<long long>(p.simulation.beats), static_cast<long long>(o.block));
   for (const auto& s : o.sets) std::printf("  --set     %s\n", s.c_str());
   std::printf(
-      "  beats = simulated beats so far; ms/beat = wall ms of the block / its beats; rel_drift = "
-      "(volume - initial) / initial;\n  VmRSS, VmHWM (peak RSS) of this process from "
+      "  beats = simulated beats so far; ms/beat = wall ms of the block / its beats; cpu = the "
+      "same in process CPU time;\n  rel_drift = (volume - initial) / initial; VmRSS, VmHWM (peak "
+      "RSS) of this process from "
       "/proc/self/status at the end of the block\n\n");
-  std::printf("%10s %9s %12s %11s %9s %9s\n", "beats", "ms/beat", "volume_ml", "rel_drift",
-              "VmRSS_MB", "VmHWM_MB");
+  std::printf("%10s %9s %9s %12s %11s %9s %9s\n", "beats", "ms/beat", "cpu", "volume_ml",
+              "rel_drift", "VmRSS_MB", "VmHWM_MB");
   std::fflush(stdout);
 
   std::vector<Block> blocks;
   double v0 = 0, max_drift = 0;
   std::int64_t max_drift_beat = 0, block_start_beat = 0;
   Clock::time_point block_start;
+  double block_start_cpu_ms = 0;
 
   afsim::RunOptions opt;
   opt.on_simulated_beat = [&](std::int64_t n, double volume) {
     if (n == 0) {
       v0 = volume;
       block_start = Clock::now();
+      block_start_cpu_ms = cpu_ms();
       return;
     }
     const double drift = (volume - v0) / v0;
@@ -191,25 +201,32 @@ int soak(const Options& o, int argc, char** argv) {
     b.beats = n;
     b.ms_per_beat = std::chrono::duration<double, std::milli>(now - block_start).count() /
                     static_cast<double>(n - block_start_beat);
+    b.cpu_ms_per_beat = (cpu_ms() - block_start_cpu_ms) / static_cast<double>(n - block_start_beat);
     b.volume_ml = volume;
     b.rel_drift = drift;
     read_rss_kb(b.rss_kb, b.hwm_kb);
-    std::printf("%10lld %9.3f %12.6f %+11.3e %9.1f %9.1f\n", static_cast<long long>(b.beats),
-                b.ms_per_beat, b.volume_ml, b.rel_drift, mb(b.rss_kb), mb(b.hwm_kb));
+    std::printf("%10lld %9.3f %9.3f %12.6f %+11.3e %9.1f %9.1f\n", static_cast<long long>(b.beats),
+                b.ms_per_beat, b.cpu_ms_per_beat, b.volume_ml, b.rel_drift, mb(b.rss_kb),
+                mb(b.hwm_kb));
     std::fflush(stdout);
     if (csv) {
-      *csv << b.beats << ',' << fmt("%.6f", b.ms_per_beat) << ',' << fmt("%.9f", b.volume_ml) << ','
-           << fmt("%.6e", b.rel_drift) << ',' << b.rss_kb << ',' << b.hwm_kb << '\n';
+      *csv << b.beats << ',' << fmt("%.6f", b.ms_per_beat) << ',' << fmt("%.6f", b.cpu_ms_per_beat)
+           << ',' << fmt("%.9f", b.volume_ml) << ',' << fmt("%.6e", b.rel_drift) << ',' << b.rss_kb
+           << ',' << b.hwm_kb << '\n';
       csv->flush();
     }
     blocks.push_back(b);
     block_start_beat = n;
     block_start = Clock::now();  // the printing above is not part of the next block
+    block_start_cpu_ms = cpu_ms();
   };
   const afsim::RunSummary s = afsim::run_simulation(p, opt);
 
   const Block& first = blocks.front();
   const Block& last = blocks.back();
+  double cpu_min = first.cpu_ms_per_beat, cpu_max = first.cpu_ms_per_beat;
+  for (const Block& b : blocks)
+    cpu_min = std::min(cpu_min, b.cpu_ms_per_beat), cpu_max = std::max(cpu_max, b.cpu_ms_per_beat);
   const double nb = static_cast<double>(total);
   std::printf(
       "\nSummary (%zu blocks)\n"
@@ -220,6 +237,8 @@ int soak(const Options& o, int argc, char** argv) {
       "VmHWM at end %.1f MB\n"
       "  ms/beat                 first block %.3f, last block %.3f (last/first %.3f); whole "
       "run %.3f (wall %.1f s)\n"
+      "  CPU ms/beat             first block %.3f, last block %.3f (last/first %.3f); "
+      "min %.3f, max %.3f over blocks\n"
       "  solver per beat         %.1f steps, %.1f RHS, %.1f Jacobians, %.1f events\n"
       "  incomplete beats        %lld\n"
       "  load average at end     %s\n",
@@ -228,8 +247,9 @@ int soak(const Options& o, int argc, char** argv) {
       mb(first.rss_kb), mb(last.rss_kb),
       static_cast<double>(last.rss_kb) / static_cast<double>(std::max(first.rss_kb, 1L)),
       mb(last.hwm_kb), first.ms_per_beat, last.ms_per_beat, last.ms_per_beat / first.ms_per_beat,
-      1e3 * s.wall_seconds / nb, s.wall_seconds, static_cast<double>(s.solver.steps) / nb,
-      static_cast<double>(s.solver.rhs_evaluations) / nb,
+      1e3 * s.wall_seconds / nb, s.wall_seconds, first.cpu_ms_per_beat, last.cpu_ms_per_beat,
+      last.cpu_ms_per_beat / first.cpu_ms_per_beat, cpu_min, cpu_max,
+      static_cast<double>(s.solver.steps) / nb, static_cast<double>(s.solver.rhs_evaluations) / nb,
       static_cast<double>(s.solver.jacobian_evaluations) / nb,
       static_cast<double>(s.solver.events) / nb, static_cast<long long>(s.incomplete_beats),
       load_average().c_str());
