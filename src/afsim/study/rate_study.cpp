@@ -73,20 +73,12 @@ StudyResult run_rate_study(const StudyRequest& req, const StudyProgress& progres
     result.runs[i].params = p;
   }
 
-  // Longest first (the simulated time of a run is beats x 60 / HR), so that with fewer threads
-  // than heart rates the short runs fill the gaps at the end. Outputs do not depend on the order.
-  std::vector<std::size_t> order(n);
-  for (std::size_t i = 0; i < n; ++i) order[i] = i;
-  std::stable_sort(order.begin(), order.end(),
-                   [&](std::size_t a, std::size_t b) { return req.hr_bpm[a] < req.hr_bpm[b]; });
-
   std::atomic<bool> failed{false};
   std::atomic<std::size_t> next{0};
   auto worker = [&] {
     while (true) {
-      const std::size_t k = next.fetch_add(1);
-      if (k >= n || failed.load()) return;
-      const std::size_t i = order[k];
+      const std::size_t i = next.fetch_add(1);
+      if (i >= n || failed.load()) return;
       try {
         const Parameters& p = result.runs[i].params;
         const auto dir = req.out / heart_rate_dir_name(p.rhythm.hr_bpm);
