@@ -37,7 +37,10 @@ sanitize: deps
 
 ## libFuzzer + ASan + UBSan on the config loader for FUZZ_SECONDS (fuzz/README.md). New corpus
 ## entries and crash artifacts go to build-fuzz/, never into the repository; any finding fails.
+## FUZZ_SEED=N fixes libFuzzer's random seed (0 = a new one each run); CI uses 1, so a CI run
+## replays the same mutation sequence from the committed corpus instead of a new random one.
 FUZZ_SECONDS ?= 60
+FUZZ_SEED ?= 0
 FUZZ_DIR := build-fuzz/fuzz-run
 fuzz: deps
 	cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=Fuzz -DCMAKE_CXX_FLAGS_FUZZ="-O1 -g" \
@@ -47,7 +50,7 @@ fuzz: deps
 	mkdir -p $(FUZZ_DIR)/corpus $(FUZZ_DIR)/artifacts
 	cp -L fuzz/corpus/config/* $(FUZZ_DIR)/corpus/
 	UBSAN_OPTIONS=print_stacktrace=1 build-fuzz/fuzz/fuzz_config $(FUZZ_DIR)/corpus \
-	  -dict=fuzz/config.dict -max_total_time=$(FUZZ_SECONDS) -timeout=10 -max_len=16384 \
+	  -dict=fuzz/config.dict -max_total_time=$(FUZZ_SECONDS) -seed=$(FUZZ_SEED) -timeout=10 -max_len=16384 \
 	  -print_final_stats=1 -artifact_prefix=$(FUZZ_DIR)/artifacts/ \
 	  || { echo "make fuzz: FINDING, input in $(FUZZ_DIR)/artifacts/ (see fuzz/README.md)"; exit 1; }
 

@@ -7,9 +7,12 @@ foreach(src IN LISTS AFSIM_BENCH_SOURCES)
 endforeach()
 
 # Whole-run benchmark (BENCHMARKS.md): its own program, with the RK4 speed baseline.
+# run_environment: the hardware, load, date and memory lines both whole-run programs print.
+add_library(afsim_bench_environment STATIC run_environment.cpp)
+target_link_libraries(afsim_bench_environment PRIVATE afsim_core)
 add_executable(afsim_bench afsim_bench.cpp rk4_baseline.cpp)
-target_link_libraries(afsim_bench PRIVATE afsim_core CLI11::CLI11)
+target_link_libraries(afsim_bench PRIVATE afsim_core afsim_bench_environment CLI11::CLI11)
 
 # Soak test (BENCHMARKS.md "Soak"): one long run reported in blocks of beats.
 add_executable(afsim_soak afsim_soak.cpp)
-target_link_libraries(afsim_soak PRIVATE afsim_core CLI11::CLI11)
+target_link_libraries(afsim_soak PRIVATE afsim_core afsim_bench_environment CLI11::CLI11)

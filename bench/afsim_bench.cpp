@@ -35,8 +35,11 @@
 #include "afsim/simulation/run.hpp"
 #include "afsim/version.hpp"
 #include "rk4_baseline.hpp"
+#include "run_environment.hpp"
 
 namespace {
+
+using namespace afsim::bench;  // NOLINT: the run_environment helpers
 
 using afsim::Index;
 using afsim::kIndexCount;
@@ -56,60 +59,6 @@ struct Options {
   std::vector<double> rk4_dts = {2e-5, 1e-5, 5e-6, 2.5e-6};
 };
 
-std::string trim(std::string s) {
-  const auto b = s.find_first_not_of(" \t");
-  const auto e = s.find_last_not_of(" \t\n");
-  return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
-}
-
-std::string cpu_model() {
-  std::ifstream in("/proc/cpuinfo");
-  std::string line;
-  while (std::getline(in, line))
-    if (line.rfind("model name", 0) == 0) return trim(line.substr(line.find(':') + 1));
-  return "unknown CPU";
-}
-
-int cpu_count() {
-  std::ifstream in("/proc/cpuinfo");
-  std::string line;
-  int n = 0;
-  while (std::getline(in, line))
-    if (line.rfind("processor", 0) == 0) ++n;
-  return n;
-}
-
-std::string load_average() {
-  std::ifstream in("/proc/loadavg");
-  double a = 0, b = 0, c = 0;
-  if (!(in >> a >> b >> c)) return "n/a";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.2f %.2f %.2f", a, b, c);
-  return buf;
-}
-
-std::string utc_now() {
-  const std::time_t now = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&now, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M:%S UTC", &tm);
-  return buf;
-}
-
-std::string command_line(int argc, char** argv) {
-  std::string s;
-  for (int i = 0; i < argc; ++i) {
-    std::string a = argv[i];
-    if (i) s += ' ';
-    if (a.find_first_of(" \t\"'") != std::string::npos)
-      s += "'" + a + "'";
-    else
-      s += a;
-  }
-  return s;
-}
-
 double peak_rss_mb() {
   rusage ru{};
   getrusage(RUSAGE_SELF, &ru);
@@ -120,12 +69,6 @@ double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   const std::size_t n = v.size();
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
 }
 
 Parameters load(const Options& o, double hr) {
@@ -194,8 +137,7 @@ void print_header(const Options& o, const Parameters& p0, int argc, char** argv)
             << "  version   afsim " << afsim::kVersion << "\n"
             << "  date      " << utc_now() << "\n"
             << "  command   " << command_line(argc, argv) << "\n"
-            << "  hardware  " << cpu_model() << ", " << cpu_count() << " logical CPUs ("
-            << std::thread::hardware_concurrency() << " usable), load average " << load_average()
+            << "  hardware  " << hardware_line() << ", load average " << load_average()
             << " at start\n"
             << "  preset    " << o.preset << ", rhythm " << afsim::to_string(p0.rhythm.kind)
             << ", seed " << p0.simulation.seed << ", " << p0.simulation.transient_beats

@@ -24,8 +24,11 @@
 #include "afsim/io/config_loader.hpp"
 #include "afsim/simulation/run.hpp"
 #include "afsim/version.hpp"
+#include "run_environment.hpp"
 
 namespace {
+
+using namespace afsim::bench;  // NOLINT: the run_environment helpers
 
 using Clock = std::chrono::steady_clock;
 
@@ -54,78 +57,7 @@ struct Block {
   long rss_kb = 0, hwm_kb = 0;
 };
 
-std::string trim(std::string s) {
-  const auto b = s.find_first_not_of(" \t");
-  const auto e = s.find_last_not_of(" \t\n");
-  return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
-}
-
-std::string cpu_model() {
-  std::ifstream in("/proc/cpuinfo");
-  std::string line;
-  while (std::getline(in, line))
-    if (line.rfind("model name", 0) == 0) return trim(line.substr(line.find(':') + 1));
-  return "unknown CPU";
-}
-
-int cpu_count() {
-  std::ifstream in("/proc/cpuinfo");
-  std::string line;
-  int n = 0;
-  while (std::getline(in, line))
-    if (line.rfind("processor", 0) == 0) ++n;
-  return n;
-}
-
-std::string load_average() {
-  std::ifstream in("/proc/loadavg");
-  double a = 0, b = 0, c = 0;
-  if (!(in >> a >> b >> c)) return "n/a";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.2f %.2f %.2f", a, b, c);
-  return buf;
-}
-
-std::string utc_now() {
-  const std::time_t now = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&now, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M:%S UTC", &tm);
-  return buf;
-}
-
-std::string command_line(int argc, char** argv) {
-  std::string s;
-  for (int i = 0; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (i) s += ' ';
-    if (a.find_first_of(" \t\"'") != std::string::npos)
-      s += "'" + a + "'";
-    else
-      s += a;
-  }
-  return s;
-}
-
-/// VmRSS and VmHWM of this process [kB] from /proc/self/status (0 if unavailable).
-void read_rss_kb(long& rss, long& hwm) {
-  rss = hwm = 0;
-  std::ifstream in("/proc/self/status");
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.rfind("VmRSS:", 0) == 0) rss = std::stol(line.substr(6));
-    if (line.rfind("VmHWM:", 0) == 0) hwm = std::stol(line.substr(6));
-  }
-}
-
 double mb(long kb) { return static_cast<double>(kb) / 1024.0; }
-
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
 
 afsim::Parameters load(const Options& o) {
   afsim::ConfigRequest req;
@@ -141,9 +73,7 @@ int soak(const Options& o, int argc, char** argv) {
   const afsim::Parameters p = load(o);
   const std::int64_t total = p.simulation.transient_beats + p.simulation.beats;
   const std::string command = command_line(argc, argv);
-  const std::string hardware = cpu_model() + ", " + std::to_string(cpu_count()) +
-                               " logical CPUs (" +
-                               std::to_string(std::thread::hardware_concurrency()) + " usable)";
+  const std::string hardware = hardware_line();
 
   std::unique_ptr<std::ofstream> csv;
   if (!o.csv.empty()) {
