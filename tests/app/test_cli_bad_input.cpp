@@ -326,6 +326,24 @@ TEST_F(CliBadInput, BaseThatIsNotAString) {
   expect_input_error({"run", "--config", cfg.string()}, {cfg.string() + ":1", "base"});
 }
 
+TEST_F(CliBadInput, NameThatIsNotAString) {
+  const fs::path cfg = root_ / "name1.toml";
+  write_text(cfg, "base = \"nsr\"\nname = 7\n");
+  expect_input_error({"run", "--config", cfg.string()}, {cfg.string() + ":2", "'name'"});
+}
+
+TEST_F(CliBadInput, NameWithALineBreak) {
+  // It would split the provenance comment line of every CSV output.
+  const fs::path cfg = root_ / "name2.toml";
+  write_text(cfg, "base = \"nsr\"\nname = \"two\\nlines\"\n");
+  expect_input_error({"run", "--config", cfg.string()},
+                     {cfg.string() + ":2", "'name'", "one line"});
+}
+
+TEST_F(CliBadInput, BaseViaSetIsRejected) {
+  expect_input_error(short_run({"--set", "base=\"nsr\""}), {"--set 'base=\"nsr\"'", "'base'"});
+}
+
 TEST_F(CliBadInput, MissingKeyInConfigWithoutBase) {
   const fs::path cfg = root_ / "nobase.toml";
   write_text(cfg, "[heart.lv]\nE_active_mmHg_per_ml = 2.5\n");

@@ -269,8 +269,7 @@ TEST_F(ConfigLoader, ParametersToTomlEscapesTheName) {
   // Found by fuzz/fuzz_config (corpus/config/regression-name-with-quote.toml): the name was
   // written between quotes unescaped, so `name = '"'` dumped a document that did not load.
   for (const std::string name_line :
-       {"name = '\"'", "name = 'a\"b\\c'", "name = \"tab\\there\\nnew\\r\\u0001\\u007F\\u00e9\"",
-        "name = \"\"", "name = '''multi\nline'''"}) {
+       {"name = '\"'", "name = 'a\"b\\c'", "name = \"quote\\\" and \\u00e9\"", "name = \"\""}) {
     SCOPED_TRACE(name_line);
     const Parameters p = load_parameters(file_request("base = \"nsr\"\n" + name_line + "\n"));
     const std::string dump = parameters_to_toml(p);
@@ -279,8 +278,13 @@ TEST_F(ConfigLoader, ParametersToTomlEscapesTheName) {
     EXPECT_EQ(back.preset, p.preset);
     EXPECT_EQ(parameters_to_toml(back), dump);
   }
-  const Parameters q = load_parameters(file_request("base = \"nsr\"\nname = 'a\"b\\c\td'\n"));
-  EXPECT_EQ(lines_of(parameters_to_toml(q))[1], "name = \"a\\\"b\\\\c\\td\"");
+  const Parameters q = load_parameters(file_request("base = \"nsr\"\nname = 'a\"b\\c'\n"));
+  EXPECT_EQ(lines_of(parameters_to_toml(q))[1], "name = \"a\\\"b\\\\c\"");
+  // Control characters (a line break would split the outputs' provenance line) are rejected.
+  for (const std::string name_line : {"name = \"tab\\there\"", "name = \"new\\nline\"",
+                                      "name = '''multi\nline'''", "name = \"\\u007F\""})
+    EXPECT_THROW(load_parameters(file_request("base = \"nsr\"\n" + name_line + "\n")), ConfigError)
+        << name_line;
 }
 
 TEST_F(ConfigLoader, ParameterKeysAreUniqueAndAllDumped) {

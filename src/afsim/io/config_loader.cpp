@@ -393,6 +393,11 @@ Parameters load_layers(const ConfigRequest& req, std::optional<std::string_view>
     if (o.find('=') == std::string::npos)
       throw ConfigError("--set '" + o + "': expected KEY=VALUE, e.g. rhythm.hr_bpm=90");
     FlatConfig layer = parse_toml(o, "--set '" + o + "'");
+    // The base is resolved before the overrides apply, so it cannot be one of them.
+    if (layer.count("base"))
+      throw ConfigError(
+          layer.at("base").origin +
+          ": 'base' cannot be set with --set (use --preset, or base = in the config)");
     for (auto& [k, v] : layer) cfg[k] = v;
   }
 
@@ -407,11 +412,18 @@ Parameters load_layers(const ConfigRequest& req, std::optional<std::string_view>
                         "'?)");
   }
   visit_parameters(p, loader);
-  if (auto it = cfg.find("name");
-      it != cfg.end() && std::holds_alternative<std::string>(it->second.v))
-    p.preset = std::get<std::string>(it->second.v);
-  else
+  if (auto it = cfg.find("name"); it != cfg.end()) {
+    // The name goes into every output's provenance line: one line of text or nothing.
+    const auto* name = std::get_if<std::string>(&it->second.v);
+    if (!name) throw ConfigError(it->second.origin + ": key 'name' must be a string");
+    for (const unsigned char c : *name)
+      if (c < 0x20 || c == 0x7f)
+        throw ConfigError(it->second.origin +
+                          ": key 'name' must be one line without control characters");
+    p.preset = *name;
+  } else {
     p.preset = base.value_or(file_name);
+  }
   try {
     validate_parameters(p);
   } catch (const ConfigError& e) {
