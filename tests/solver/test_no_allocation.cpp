@@ -18,18 +18,29 @@ namespace {
 std::atomic<long> g_allocations{0};
 }
 
-void* operator new(std::size_t n) {
+// Under AddressSanitizer the allocator is ASan's, and replacing operator new beside it makes it
+// report mismatched new/free pairs; the count is taken in the normal build only.
+#if !defined(__SANITIZE_ADDRESS__)
+#define AFSIM_COUNT_ALLOCATIONS 1
+
+// Not inlined: GCC would otherwise see free() of what `new` returned and warn
+// (-Wmismatched-new-delete) at every inlined new/delete pair, not knowing both are replaced.
+[[gnu::noinline]] void* operator new(std::size_t n) {
   g_allocations.fetch_add(1, std::memory_order_relaxed);
   if (void* p = std::malloc(n ? n : 1)) return p;
   throw std::bad_alloc();
 }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+[[gnu::noinline]] void operator delete(void* p) noexcept { std::free(p); }
+[[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#endif
 
 namespace afsim {
 namespace {
 
 TEST(NoAllocation, RunBeatDoesNotAllocateAfterWarmUp) {
+#ifndef AFSIM_COUNT_ALLOCATIONS
+  GTEST_SKIP() << "operator new is not replaced under AddressSanitizer";
+#endif
   ConfigRequest req;
   req.preset = "anselmino2015-af";
   const Parameters p = load_parameters(req);
