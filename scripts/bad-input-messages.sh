@@ -49,6 +49,21 @@ trap 'rm -f "$tmp"' EXIT
   wait "$pid"
   rc=$?
   printf '| SIGINT during `afsim run` | %s | `%s` |\n' "$rc" "$(sed "s|$work|<tmp>|g" "$work/err2")"
+  "$build/afsim" study --hr 50,70 --beats 2 --transient 0 --quiet --no-figures \
+    --set solver.max_steps_per_beat=100 --set solver.rtol=1e-9 --set solver.atol=1e-9 \
+    --out "$work/study" 2>"$work/err3"
+  rc=$?
+  printf '| solver failure in `afsim study` (same settings) | %s | `%s` |\n' "$rc" \
+    "$(sed "s|$work|<tmp>|g" "$work/err3" | head -c 160)..."
+  "$build/afsim" study --beats 100000 --quiet --no-figures --out "$work/study2" 2>"$work/err4" &
+  pid=$!
+  sleep 1
+  kill -INT "$pid"
+  wait "$pid"
+  rc=$?
+  printf '| SIGINT during `afsim study` | %s | `%s` |\n' "$rc" "$(sed "s|$work|<tmp>|g" "$work/err4")"
+  left=$(find "$work" -mindepth 1 -maxdepth 1 ! -name 'err*' | wc -l)
+  printf '\nOutputs left in the scratch directory by these four runs: %s.\n' "$left"
   set -e
   rm -rf "$work"
 } >"$out.tmp"

@@ -492,6 +492,22 @@ TEST_F(CliBadInput, SimulationFailureLeavesNoOutput) {
   EXPECT_FALSE(fs::exists(out)) << "left " << describe(listing(out));
 }
 
+TEST_F(CliBadInput, StepLimitHoldsPerBeatInAStudyWithTraces) {
+  // The study samples traces every millisecond, i.e. one CVode call per sample: the limit must
+  // still count the steps of the whole beat (it used to apply to each call and never trip).
+  const fs::path out = root_ / "study";
+  std::vector<std::string> args = {"study",       "--hr", "50,70",   "--beats",      "2",
+                                   "--transient", "0",    "--quiet", "--no-figures", "--out",
+                                   out.string()};
+  args.insert(args.end(), kSolverFailure.begin(), kSolverFailure.end());
+  const RunResult r = run_afsim(args, root_);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  const std::string line = single_line(r.err, "step limit in a study");
+  EXPECT_NE(line.find("heart rate 50 bpm"), std::string::npos) << line;
+  EXPECT_NE(line.find("solver.max_steps_per_beat = 100"), std::string::npos) << line;
+  EXPECT_FALSE(fs::exists(out)) << "left " << describe(listing(out));
+}
+
 TEST_F(CliBadInput, SimulationFailureKeepsExistingFiles) {
   const fs::path out = root_ / "out";
   fs::create_directories(out);

@@ -227,6 +227,12 @@ SolverStatistics HeartIntegrator::statistics() const {
   return s;
 }
 
+long HeartIntegrator::steps_taken() const {
+  long n = 0;
+  CVodeGetNumSteps(cv_->mem, &n);
+  return static_cast<long>(stats_.steps) + n;
+}
+
 void HeartIntegrator::harvest_statistics() {
   SolverStatistics s = statistics();
   s.events = stats_.events;
@@ -397,6 +403,7 @@ void HeartIntegrator::run_beat(const Beat& beat, std::vector<BeatMeasurements>& 
   activation_finished_ = beat.drive.ventricle.T_vcp_s + beat.drive.ventricle.T_vrp_s <= beat.rr_s;
   CVodeSetStopTime(c.mem, t_end);
 
+  const long steps_at_onset = steps_taken();
   // Sample k of the beat is at onset + k dt (no accumulated rounding), for onset + k dt
   // < t_end - dt/2, so a beat boundary never gets two samples.
   std::int64_t k_sample = 0;
@@ -415,11 +422,25 @@ void HeartIntegrator::run_beat(const Beat& beat, std::vector<BeatMeasurements>& 
     if (trace && next_sample >= last_sample) next_sample = t_end;
     const double tout = trace ? std::min(next_sample, t_end) : t_end;
     double tret = t_;
-    const int flag = CVode(c.mem, tout, c.y, &tret, CV_NORMAL);
+    // CVODE's step limit applies to one CVode call; the beat's calls (one per root and trace
+    // sample) share solver.max_steps_per_beat.
+    const long used = steps_taken() - steps_at_onset;
+    const long budget = static_cast<long>(params_.solver.max_steps_per_beat) - used;
+    int flag = CV_TOO_MUCH_WORK;
+    if (budget > 0) {
+      CVodeSetMaxNumSteps(c.mem, budget);
+      flag = CVode(c.mem, tout, c.y, &tret, CV_NORMAL);
+    }
     // On failure too: CVODE returns its last successful time and state, which the report shows.
     t_ = tret;
     const double* yv = N_VGetArrayPointer(c.y);
     std::copy(yv, yv + kStateCount, y_.begin());
+    if (flag == CV_TOO_MUCH_WORK) {
+      std::ostringstream os;
+      os << "more than solver.max_steps_per_beat = " << params_.solver.max_steps_per_beat
+         << " solver steps in one beat";
+      fail(os.str(), flag);
+    }
     if (flag < 0) fail("CVODE failed", flag);
     if (flag == CV_ROOT_RETURN) {
       handle_roots();

@@ -82,6 +82,7 @@ class HeartIntegrator {
   void record_aortic_closure(const Derived& d);
   void record_mitral_closure(const Derived& d);
   void harvest_statistics();
+  long steps_taken() const;  ///< all solver steps so far (across re-initialisations)
   void harvest_quadratures();
   void handle_roots();
   void update_extrema(BeatMeasurements& m, const Derived& d) const;
