@@ -36,32 +36,34 @@ trap 'rm -f "$tmp"' EXIT
   echo "| case | exit code | message on stderr |"
   echo "|---|---|---|"
   work=$(mktemp -d)
+  fails=(--set solver.max_steps_per_beat=100 --set solver.rtol=1e-9 --set solver.atol=1e-9)
+  # row CASE CHARS CMD...: runs CMD and prints its exit code and (the start of) its message.
+  row() {
+    local label=$1 chars=$2 err="$work/err$RANDOM"
+    shift 2
+    "$@" 2>"$err"
+    printf '| %s | %s | `%s` |\n' "$label" "$?" "$(sed "s|$work|<tmp>|g" "$err" | head -c "$chars")"
+  }
+  # interrupted CASE CMD...: sends SIGINT one second after CMD starts.
+  interrupted() {
+    local label=$1 err="$work/err$RANDOM"
+    shift
+    "$@" 2>"$err" &
+    local pid=$!
+    sleep 1
+    kill -INT "$pid"
+    wait "$pid"
+    printf '| %s | %s | `%s` |\n' "$label" "$?" "$(sed "s|$work|<tmp>|g" "$err")"
+  }
   set +e
-  "$build/afsim" run --beats 2 --transient 0 --quiet --set solver.max_steps_per_beat=100 \
-    --set solver.rtol=1e-9 --set solver.atol=1e-9 --out "$work/out" 2>"$work/err"
-  rc=$?
-  printf '| solver failure (max_steps_per_beat = 100 at rtol = atol = 1e-9) | %s | `%s` |\n' "$rc" \
-    "$(sed "s|$work|<tmp>|g" "$work/err" | head -c 400)..."
-  "$build/afsim" run --beats 100000 --quiet --out "$work/out2" 2>"$work/err2" &
-  pid=$!
-  sleep 1
-  kill -INT "$pid"
-  wait "$pid"
-  rc=$?
-  printf '| SIGINT during `afsim run` | %s | `%s` |\n' "$rc" "$(sed "s|$work|<tmp>|g" "$work/err2")"
-  "$build/afsim" study --hr 50,70 --beats 2 --transient 0 --quiet --no-figures \
-    --set solver.max_steps_per_beat=100 --set solver.rtol=1e-9 --set solver.atol=1e-9 \
-    --out "$work/study" 2>"$work/err3"
-  rc=$?
-  printf '| solver failure in `afsim study` (same settings) | %s | `%s` |\n' "$rc" \
-    "$(sed "s|$work|<tmp>|g" "$work/err3" | head -c 160)..."
-  "$build/afsim" study --beats 100000 --quiet --no-figures --out "$work/study2" 2>"$work/err4" &
-  pid=$!
-  sleep 1
-  kill -INT "$pid"
-  wait "$pid"
-  rc=$?
-  printf '| SIGINT during `afsim study` | %s | `%s` |\n' "$rc" "$(sed "s|$work|<tmp>|g" "$work/err4")"
+  row "solver failure (max_steps_per_beat = 100 at rtol = atol = 1e-9)" 400 \
+    "$build/afsim" run --beats 2 --transient 0 --quiet "${fails[@]}" --out "$work/out"
+  interrupted 'SIGINT during `afsim run`' "$build/afsim" run --beats 100000 --quiet --out "$work/out2"
+  row 'solver failure in `afsim study` (same settings)' 160 \
+    "$build/afsim" study --hr 50,70 --beats 2 --transient 0 --quiet --no-figures "${fails[@]}" \
+    --out "$work/study"
+  interrupted 'SIGINT during `afsim study`' \
+    "$build/afsim" study --beats 100000 --quiet --no-figures --out "$work/study2"
   left=$(find "$work" -mindepth 1 -maxdepth 1 ! -name 'err*' | wc -l)
   printf '\nOutputs left in the scratch directory by these four runs: %s.\n' "$left"
   set -e
