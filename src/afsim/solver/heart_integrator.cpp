@@ -186,8 +186,6 @@ HeartIntegrator::HeartIntegrator(const Parameters& p)
   if (flag == CV_SUCCESS) flag = CVodeRootInit(c.mem, kRootCount, &CvodeCallbacks::roots);
   if (flag == CV_SUCCESS && p.solver.max_step_s > 0)
     flag = CVodeSetMaxStep(c.mem, p.solver.max_step_s);
-  if (flag == CV_SUCCESS)
-    flag = CVodeSetMaxNumSteps(c.mem, static_cast<long>(p.solver.max_steps_per_beat));
   // A fresh Jacobian at every linear-solver setup: with a stale one the Newton iterate does
   // not conserve blood volume exactly (drift 2e-8 instead of 1e-13), at no measurable cost.
   if (flag == CV_SUCCESS) flag = CVodeSetJacEvalFrequency(c.mem, 1);
