@@ -11,12 +11,14 @@
 #include <fstream>
 #include <initializer_list>
 #include <iterator>
+#include <map>
 #include <set>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "afsim/io/config_loader.hpp"
+#include "afsim/io/parameter_schema.hpp"
 #include "afsim/model/parameters.hpp"
 #include "support/temp_dir_fixture.hpp"
 
@@ -414,6 +416,258 @@ TEST_F(ConfigLoader, ClosureAngleNeedsDynamicValves) {
       with_overrides({"valves.model = \"ideal\"", "simulation.closure = \"flow\""})));
   EXPECT_NO_THROW(load_parameters(
       with_overrides({"valves.model = \"dynamic\"", "simulation.closure = \"angle\""})));
+}
+
+TEST_F(ConfigLoader, ClosureAutoFollowsTheValveModel) {
+  // korakianitis-shi-2006 sets closure = "auto": angle with its dynamic valves, flow with ideal
+  // ones (an explicit "angle" with ideal valves stays an error, see above).
+  const Parameters ks = load_parameters(with_preset("korakianitis-shi-2006"));
+  EXPECT_EQ(ks.valves.model, ValveModel::dynamic);
+  EXPECT_EQ(ks.simulation.closure, ClosureDefinition::angle);
+  ConfigRequest ideal = with_preset("korakianitis-shi-2006");
+  ideal.overrides = {"valves.model = \"ideal\""};
+  const Parameters ks_ideal = load_parameters(ideal);
+  EXPECT_EQ(ks_ideal.valves.model, ValveModel::ideal);
+  EXPECT_EQ(ks_ideal.simulation.closure, ClosureDefinition::flow);
+  // "auto" works on any base and in a file; the last layer's valve model decides.
+  EXPECT_EQ(
+      load_parameters(with_overrides({"simulation.closure = \"auto\"", "valves.model = \"ideal\""}))
+          .simulation.closure,
+      ClosureDefinition::flow);
+  EXPECT_EQ(load_parameters(based("[simulation]\nclosure = \"auto\"\n")).simulation.closure,
+            ClosureDefinition::angle);
+  // An explicit choice is kept, whatever the valve model.
+  ConfigRequest flow = with_preset("korakianitis-shi-2006");
+  flow.overrides = {"simulation.closure = \"flow\""};
+  EXPECT_EQ(load_parameters(flow).simulation.closure, ClosureDefinition::flow);
+  // Wrong values name "auto" among the choices.
+  expect_error(with_overrides({"simulation.closure = \"automatic\""}),
+               {"'simulation.closure'", "\"automatic\"", "flow, angle, auto"});
+  expect_error(with_overrides({"simulation.closure = 1"}),
+               {"'simulation.closure'", "flow, angle, auto"});
+}
+
+TEST_F(ConfigLoader, ClosureAutoIsDumpedResolvedAndReloads) {
+  for (const char* model : {"dynamic", "ideal"}) {
+    SCOPED_TRACE(model);
+    ConfigRequest r = with_preset("korakianitis-shi-2006");
+    r.overrides = {std::string("valves.model = \"") + model + "\""};
+    const Parameters p = load_parameters(r);
+    const std::string dump = parameters_to_toml(p);
+    const std::string resolved = std::string(model) == "ideal" ? "flow" : "angle";
+    EXPECT_NE(dump.find("\nclosure = \"" + resolved + "\"\n"), std::string::npos) << dump;
+    EXPECT_EQ(dump.find("\"auto\""), std::string::npos);
+    Parameters back;
+    ASSERT_NO_THROW(back = load_parameters(file_request(dump)));
+    EXPECT_EQ(back.simulation.closure, p.simulation.closure);
+    EXPECT_EQ(parameters_to_toml(back), dump);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// korakianitis-shi-2006 is Korakianitis & Shi 2006, key by key (docs/korakianitis-shi-2006.md)
+
+/// Every key of a Parameters with its value: numbers and integers as double, flags and choices
+/// as text.
+struct ValueCollector {
+  std::map<std::string, double> numbers;
+  std::map<std::string, std::string> words;
+  void number(std::string_view s, std::string_view n, const double& f, std::string_view,
+              const Range&) {
+    numbers[std::string(s) + "." + std::string(n)] = f;
+  }
+  void integer(std::string_view s, std::string_view n, const std::int64_t& f, std::string_view,
+               const Range&) {
+    numbers[std::string(s) + "." + std::string(n)] = static_cast<double>(f);
+  }
+  void seed(std::string_view s, std::string_view n, const std::uint64_t& f) {
+    numbers[std::string(s) + "." + std::string(n)] = static_cast<double>(f);
+  }
+  void flag(std::string_view s, std::string_view n, const bool& f) {
+    words[std::string(s) + "." + std::string(n)] = f ? "true" : "false";
+  }
+  template <class E, class T>
+  void choice(std::string_view s, std::string_view n, const E& f, const T& table) {
+    for (const auto& [name, e] : table)
+      if (e == f) words[std::string(s) + "." + std::string(n)] = std::string(name);
+  }
+};
+
+ValueCollector values_of(const Parameters& p) {
+  ValueCollector c;
+  visit_parameters(p, c);
+  return c;
+}
+
+/// The keys korakianitis-shi-2006 may inherit from its base: numerics and bookkeeping, and
+/// constants of the AF/NSR rhythm and the contractility modulation that a fixed rhythm
+/// without modulation never reads. Every other key is physical and set by the preset itself.
+const std::set<std::string> kKsInheritedKeys = {
+    "valves.sqrt_regularisation_dP_mmHg",
+    "rhythm.af_cv",
+    "rhythm.af_gamma_slope_per_s2",
+    "rhythm.af_gamma_intercept_per_s",
+    "rhythm.nsr_cv",
+    "rhythm.rr_min_s",
+    "contractility.ratio_coefficient_mmHg_per_ml",
+    "contractility.offset_mmHg_per_ml",
+    "simulation.seed",
+    "simulation.end_diastole",
+    "simulation.steady_state_tolerance",
+};
+bool ks_may_inherit(const std::string& key) {
+  return key.rfind("solver.", 0) == 0 || kKsInheritedKeys.count(key) > 0;
+}
+
+TEST_F(ConfigLoader, KorakianitisShiPresetIsKs2006KeyByKey) {
+  // The published Korakianitis & Shi 2006 set as read in TS-CUBED/CirculatorySystemModels.jl
+  // test/ShiParam.jl and the Shi & Hose CellML (ParaHeart, ParaSys, ParaPul), in afsim's units.
+  // Chambers are given as the papers' E_max / E_min: E_passive = E_min, E_active = E_max - E_min.
+  struct Chamber {
+    const char* name;
+    double E_max, E_min, V0;
+  };
+  const Chamber chambers[] = {{"la", 0.25, 0.15, 4.0},
+                              {"lv", 2.5, 0.1, 5.0},
+                              {"ra", 0.25, 0.15, 4.0},
+                              {"rv", 1.15, 0.1, 10.0}};
+  struct Valve {
+    const char* name;
+    double CQ, Kv;
+  };
+  const Valve valves[] = {
+      {"mitral", 400, 3.5}, {"aortic", 350, 7.0}, {"tricuspid", 400, 3.5}, {"pulmonary", 350, 3.5}};
+  std::map<std::string, double> ks = {
+      {"heart.pressure_offset_mmHg", 1.0},
+      {"activation.T_vcp_at_1s_s", 0.30},  // Ts1 = 0.3 T
+      {"activation.T_vrp_at_1s_s", 0.15},  // Ts2 - Ts1 = (0.45 - 0.3) T
+      {"activation.atrial_onset_fraction", 0.92},
+      {"activation.atrial_duration_fraction", 0.09},
+      {"systemic.sinus.R_mmHg_s_per_ml", 0.003},
+      {"systemic.sinus.C_ml_per_mmHg", 0.08},
+      {"systemic.sinus.L_mmHg_s2_per_ml", 0.000062},
+      {"systemic.artery.R_mmHg_s_per_ml", 0.05},
+      {"systemic.artery.C_ml_per_mmHg", 1.6},
+      {"systemic.artery.L_mmHg_s2_per_ml", 0.0017},
+      {"systemic.arterioles_R_mmHg_s_per_ml", 0.5},
+      {"systemic.capillaries_R_mmHg_s_per_ml", 0.52},
+      {"systemic.veins.R_mmHg_s_per_ml", 0.075},
+      {"systemic.veins.C_ml_per_mmHg", 20.5},
+      {"pulmonary.sinus.R_mmHg_s_per_ml", 0.002},
+      {"pulmonary.sinus.C_ml_per_mmHg", 0.18},
+      {"pulmonary.sinus.L_mmHg_s2_per_ml", 0.000052},
+      {"pulmonary.artery.R_mmHg_s_per_ml", 0.01},
+      {"pulmonary.artery.C_ml_per_mmHg", 3.8},
+      {"pulmonary.artery.L_mmHg_s2_per_ml", 0.0017},
+      {"pulmonary.arterioles_R_mmHg_s_per_ml", 0.05},
+      {"pulmonary.capillaries_R_mmHg_s_per_ml", 0.25},  // anselmino2015-af: 0.07
+      {"pulmonary.veins.R_mmHg_s_per_ml", 0.006},
+      {"pulmonary.veins.C_ml_per_mmHg", 20.5},
+      {"rhythm.hr_bpm", 60.0},  // T = 1 s
+      {"initial.V_la_ml", 20.0},
+      {"initial.V_lv_ml", 500.0},
+      {"initial.V_ra_ml", 20.0},
+      {"initial.V_rv_ml", 500.0},
+      {"initial.P_sas_mmHg", 100.0},
+      {"initial.P_sat_mmHg", 100.0},
+      {"initial.P_svn_mmHg", 0.0},
+      {"initial.P_pas_mmHg", 30.0},
+      {"initial.P_pat_mmHg", 30.0},
+      {"initial.P_pvn_mmHg", 0.0},
+      // afsim's run length for this preset (KS fixes none): periodic after ~15 beats.
+      {"simulation.beats", 50.0},
+      {"simulation.transient_beats", 30.0},
+  };
+  for (const auto& c : chambers) {
+    const std::string pre = std::string("heart.") + c.name + ".";
+    ks[pre + "E_active_mmHg_per_ml"] = c.E_max - c.E_min;
+    ks[pre + "E_passive_mmHg_per_ml"] = c.E_min;
+    ks[pre + "V0_ml"] = c.V0;
+  }
+  for (const auto& v : valves) {
+    const std::string pre = std::string("valves.") + v.name + ".";
+    ks[pre + "CQ_ml_per_s_per_sqrt_mmHg"] = v.CQ;
+    ks[pre + "Kp_rad_per_s2_per_mmHg"] = 5500.0;
+    ks[pre + "Kf_per_s"] = 50.0;
+    ks[pre + "Kb_rad_per_s_per_ml"] = 2.0;
+    ks[pre + "Kv_rad_per_s_per_ml"] = v.Kv;
+    ks[pre + "theta_min_deg"] = 5.0;
+    ks[pre + "theta_max_deg"] = 75.0;
+  }
+  const std::map<std::string, std::string> ks_words = {
+      {"activation.systole_scaling", "fixed"},
+      {"activation.atria_active", "true"},
+      {"valves.model", "dynamic"},
+      {"rhythm.kind", "fixed"},
+      {"contractility.modulation", "none"},
+      {"simulation.closure", "angle"},  // "auto"
+  };
+
+  const Parameters p = load_parameters(with_preset("korakianitis-shi-2006"));
+  const ValueCollector got = values_of(p);
+  for (const auto& [key, want] : ks) {
+    ASSERT_TRUE(got.numbers.count(key)) << key;
+    EXPECT_NEAR(got.numbers.at(key), want, 1e-12 * std::max(1.0, std::abs(want))) << key;
+  }
+  for (const auto& [key, want] : ks_words) {
+    ASSERT_TRUE(got.words.count(key)) << key;
+    EXPECT_EQ(got.words.at(key), want) << key;
+  }
+  // The table covers every key the preset may not inherit.
+  for (const auto& k : parameter_keys()) {
+    if (!ks_may_inherit(k)) {
+      EXPECT_TRUE(ks.count(k) || ks_words.count(k)) << k << " not pinned";
+    }
+  }
+
+  // KS's conserved blood volume: sum of chamber volumes + sum C P = 1327.4 ml (SPEC section 8).
+  const auto& ic = p.initial;
+  const double volume_ml = ic.V_la_ml + ic.V_lv_ml + ic.V_ra_ml + ic.V_rv_ml +
+                           p.systemic.sinus.C_ml_per_mmHg * ic.P_sas_mmHg +
+                           p.systemic.artery.C_ml_per_mmHg * ic.P_sat_mmHg +
+                           p.systemic.veins.C_ml_per_mmHg * ic.P_svn_mmHg +
+                           p.pulmonary.sinus.C_ml_per_mmHg * ic.P_pas_mmHg +
+                           p.pulmonary.artery.C_ml_per_mmHg * ic.P_pat_mmHg +
+                           p.pulmonary.veins.C_ml_per_mmHg * ic.P_pvn_mmHg;
+  EXPECT_NEAR(volume_ml, 1327.4, 1e-9);
+}
+
+TEST_F(ConfigLoader, KorakianitisShiPresetSetsEveryPhysicalKeyItself) {
+  // Nothing physical may come from the anselmino2015-af base: the preset file sets every key
+  // except the inheritable ones, so a change to the AF calibration cannot leak into it.
+  const auto file =
+      lines_of(read_text(fs::path(AFSIM_SOURCE_DIR) / "presets" / "korakianitis-shi-2006.toml"));
+  std::set<std::string> set_by_ks;
+  for (const auto& [key, i] : toml_keys(file)) set_by_ks.insert(key);
+  for (const auto& k : parameter_keys()) {
+    if (!ks_may_inherit(k)) {
+      EXPECT_TRUE(set_by_ks.count(k)) << k << " inherited from the base";
+    }
+  }
+  // Layering the preset's own lines on a base whose every physical number is changed gives the
+  // same parameter set: the preset does not depend on the base's physical values.
+  ConfigRequest shifted_af;
+  const ValueCollector af = values_of(load_parameters(with_preset("anselmino2015-af")));
+  for (const auto& [key, v] : af.numbers)
+    if (!ks_may_inherit(key) && key.rfind("simulation.", 0) != 0) {
+      std::ostringstream o;
+      o.precision(17);
+      o << key << " = " << (v * 1.01 + 0.01);  // stays inside every key's range
+      shifted_af.overrides.push_back(o.str());
+    }
+  const Parameters shifted_base = load_parameters(shifted_af);
+  ConfigRequest ks_on_shifted = file_request(parameters_to_toml(shifted_base));
+  for (const auto& [key, i] : toml_keys(file)) {
+    if (key == "base") continue;
+    const std::string& line = file[i];
+    ks_on_shifted.overrides.push_back(key + " " + line.substr(line.find('=')));
+  }
+  const Parameters again = load_parameters(ks_on_shifted);
+  EXPECT_NE(values_of(shifted_base).numbers.at("pulmonary.capillaries_R_mmHg_s_per_ml"),
+            values_of(load_parameters(ConfigRequest{}))
+                .numbers.at("pulmonary.capillaries_R_mmHg_s_per_ml"));
+  EXPECT_EQ(parameters_to_toml(again),
+            parameters_to_toml(load_parameters(with_preset("korakianitis-shi-2006"))));
 }
 
 TEST_F(ConfigLoader, AfHeartRateMustBeInsideTheEmgRange) {

@@ -10,6 +10,7 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <type_traits>
 #include <variant>
 
 #include "afsim/io/embedded_data.hpp"
@@ -157,6 +158,14 @@ std::string describe_range(const Range& r, std::string_view unit) {
   return os.str();
 }
 
+/// simulation.closure = "auto": leaflet angle with dynamic valves, end of forward flow with
+/// ideal valves (which have no angle). Resolved here, so the model only sees flow or angle.
+constexpr std::string_view kClosureAuto = "auto";
+
+ClosureDefinition auto_closure(ValveModel model) {
+  return model == ValveModel::dynamic ? ClosureDefinition::angle : ClosureDefinition::flow;
+}
+
 std::string dotted(std::string_view section, std::string_view name) {
   return std::string(section) + "." + std::string(name);
 }
@@ -216,12 +225,33 @@ struct Loader {
                         v.type_name());
     f = std::get<bool>(v.v);
   }
+  /// simulation.closure = "auto" was given: load_layers resolves it once valves.model is known.
+  bool closure_auto = false;
+
   template <class E, class T>
   void choice(std::string_view sec, std::string_view name, E& f, const T& table) {
+    if constexpr (std::is_same_v<E, ClosureDefinition>) {
+      // "auto" is a value of the configuration only, never of Parameters (two-valued).
+      const auto* s = std::get_if<std::string>(&get(dotted(sec, name)).v);
+      if (s && *s == kClosureAuto) {
+        closure_auto = true;
+        return;
+      }
+      choose(sec, name, f, table, kClosureAuto);
+    } else {
+      choose(sec, name, f, table, {});
+    }
+  }
+  /// A choice key: the value must be one of the table's names (`extra`, if not empty, is one
+  /// more admissible name handled by the caller, listed in the message).
+  template <class E, class T>
+  void choose(std::string_view sec, std::string_view name, E& f, const T& table,
+              std::string_view extra) {
     const std::string key = dotted(sec, name);
     const Value& v = get(key);
     std::string names;
     for (const auto& [n, e] : table) names += (names.empty() ? "" : ", ") + std::string(n);
+    if (!extra.empty()) names += ", " + std::string(extra);
     if (!std::holds_alternative<std::string>(v.v))
       throw ConfigError(v.origin + ": key '" + key + "' must be one of " + names + ", got " +
                         v.type_name());
@@ -412,6 +442,7 @@ Parameters load_layers(const ConfigRequest& req, std::optional<std::string_view>
                         "'?)");
   }
   visit_parameters(p, loader);
+  if (loader.closure_auto) p.simulation.closure = auto_closure(p.valves.model);
   if (auto it = cfg.find("name"); it != cfg.end()) {
     // The name goes into every output's provenance line: one line of text or nothing.
     const auto* name = std::get_if<std::string>(&it->second.v);

@@ -5,6 +5,9 @@
 //   3. `--set key=value` overrides (each a one-line TOML document, e.g. "rhythm.hr_bpm = 90").
 // Every key of the schema must end up defined exactly; unknown keys, wrong types and values
 // outside their range are errors (ConfigError) naming the file, line and key.
+// simulation.closure = "auto" is resolved here, after every key is read: "angle" with
+// valves.model = "dynamic", "flow" with "ideal". Parameters only ever holds flow or angle, and
+// parameters_to_toml writes the resolved value. An explicit "angle" with ideal valves is an error.
 #include <filesystem>
 #include <optional>
 #include <stdexcept>
