@@ -69,6 +69,38 @@ ConfigRequest with_preset(const std::string& name) {
   return r;
 }
 
+/// Every key of a Parameters with its value: numbers and integers as double, flags and choices
+/// as text.
+struct ValueCollector {
+  std::map<std::string, double> numbers;
+  std::map<std::string, std::string> words;
+  void number(std::string_view s, std::string_view n, const double& f, std::string_view,
+              const Range&) {
+    numbers[std::string(s) + "." + std::string(n)] = f;
+  }
+  void integer(std::string_view s, std::string_view n, const std::int64_t& f, std::string_view,
+               const Range&) {
+    numbers[std::string(s) + "." + std::string(n)] = static_cast<double>(f);
+  }
+  void seed(std::string_view s, std::string_view n, const std::uint64_t& f) {
+    numbers[std::string(s) + "." + std::string(n)] = static_cast<double>(f);
+  }
+  void flag(std::string_view s, std::string_view n, const bool& f) {
+    words[std::string(s) + "." + std::string(n)] = f ? "true" : "false";
+  }
+  template <class E, class T>
+  void choice(std::string_view s, std::string_view n, const E& f, const T& table) {
+    for (const auto& [name, e] : table)
+      if (e == f) words[std::string(s) + "." + std::string(n)] = std::string(name);
+  }
+};
+
+ValueCollector values_of(const Parameters& p) {
+  ValueCollector c;
+  visit_parameters(p, c);
+  return c;
+}
+
 class ConfigLoader : public testing_support::TempDirFixture {
  protected:
   fs::path write(const std::string& name, const std::string& text) {
@@ -182,6 +214,29 @@ TEST_F(ConfigLoader, NsrChainResolvesOntoAfPreset) {
     EXPECT_EQ(nsr_dump[nsr_keys[k].second], af_dump[af_keys[k].second]) << af_keys[k].first;
   }
   EXPECT_GT(inherited, 50u);
+}
+
+TEST_F(ConfigLoader, NsrDiffersFromTheAfPresetOnlyInRhythmAndAtria) {
+  // SPEC: "the nsr preset differs from the AF preset only in the rhythm and the atria".
+  const ValueCollector af = values_of(load_parameters(with_preset("anselmino2015-af")));
+  const ValueCollector nsr = values_of(load_parameters(with_preset("nsr")));
+  const auto about_rhythm_or_atria = [](const std::string& k) {
+    return k.rfind("rhythm.", 0) == 0 || k.rfind("activation.atria", 0) == 0 ||
+           k.rfind("heart.la.", 0) == 0 || k.rfind("heart.ra.", 0) == 0;
+  };
+  std::set<std::string> differing;
+  for (const auto& [k, v] : af.numbers)
+    if (nsr.numbers.at(k) != v) differing.insert(k);
+  for (const auto& [k, v] : af.words)
+    if (nsr.words.at(k) != v) differing.insert(k);
+  for (const auto& k : differing) EXPECT_TRUE(about_rhythm_or_atria(k)) << k;
+  // What does differ: active atria, Gaussian RR, and the atrial contraction over the last eighth
+  // of the beat (Scarsoglio 2014 Online Resource 1 as re-implemented; KS: 0.92 / 0.09).
+  EXPECT_EQ(differing,
+            (std::set<std::string>{"activation.atria_active", "activation.atrial_onset_fraction",
+                                   "activation.atrial_duration_fraction", "rhythm.kind"}));
+  EXPECT_DOUBLE_EQ(nsr.numbers.at("activation.atrial_onset_fraction"), 0.875);
+  EXPECT_DOUBLE_EQ(nsr.numbers.at("activation.atrial_duration_fraction"), 0.125);
 }
 
 TEST_F(ConfigLoader, UserFileWithNsrBaseInheritsNsrKeys) {
@@ -466,38 +521,6 @@ TEST_F(ConfigLoader, ClosureAutoIsDumpedResolvedAndReloads) {
 
 // ---------------------------------------------------------------------------------------------
 // korakianitis-shi-2006 is Korakianitis & Shi 2006, key by key (docs/korakianitis-shi-2006.md)
-
-/// Every key of a Parameters with its value: numbers and integers as double, flags and choices
-/// as text.
-struct ValueCollector {
-  std::map<std::string, double> numbers;
-  std::map<std::string, std::string> words;
-  void number(std::string_view s, std::string_view n, const double& f, std::string_view,
-              const Range&) {
-    numbers[std::string(s) + "." + std::string(n)] = f;
-  }
-  void integer(std::string_view s, std::string_view n, const std::int64_t& f, std::string_view,
-               const Range&) {
-    numbers[std::string(s) + "." + std::string(n)] = static_cast<double>(f);
-  }
-  void seed(std::string_view s, std::string_view n, const std::uint64_t& f) {
-    numbers[std::string(s) + "." + std::string(n)] = static_cast<double>(f);
-  }
-  void flag(std::string_view s, std::string_view n, const bool& f) {
-    words[std::string(s) + "." + std::string(n)] = f ? "true" : "false";
-  }
-  template <class E, class T>
-  void choice(std::string_view s, std::string_view n, const E& f, const T& table) {
-    for (const auto& [name, e] : table)
-      if (e == f) words[std::string(s) + "." + std::string(n)] = std::string(name);
-  }
-};
-
-ValueCollector values_of(const Parameters& p) {
-  ValueCollector c;
-  visit_parameters(p, c);
-  return c;
-}
 
 /// The keys korakianitis-shi-2006 may inherit from its base: numerics and bookkeeping, and
 /// constants of the AF/NSR rhythm and the contractility modulation that a fixed rhythm
