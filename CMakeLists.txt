@@ -36,6 +36,7 @@ if(AFSIM_FUZZ)
 endif()
 
 find_package(SUNDIALS 6 REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
@@ -74,7 +75,7 @@ add_library(afsim_core STATIC ${AFSIM_LIB_SOURCES} "${CMAKE_BINARY_DIR}/generate
 target_include_directories(afsim_core PUBLIC "${CMAKE_SOURCE_DIR}/src" "${CMAKE_BINARY_DIR}/generated")
 target_link_libraries(afsim_core PUBLIC SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared
   SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
-  ${AFSIM_TOML} nlohmann_json::nlohmann_json Threads::Threads)
+  Eigen3::Eigen ${AFSIM_TOML} nlohmann_json::nlohmann_json Threads::Threads)
 
 add_executable(afsim app/main.cpp app/commands.cpp)
 target_link_libraries(afsim PRIVATE afsim_core CLI11::CLI11)

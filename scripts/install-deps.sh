@@ -6,6 +6,7 @@ set -euo pipefail
 PACKAGES=(
   build-essential cmake            # compiler and build system
   libsundials-dev                  # CVODES: stiff BDF integrator with root finding
+  libeigen3-dev                    # Eigen 3: fixed-size linear algebra of the Rosenbrock method
   libcli11-dev                     # command-line parsing
   libtomlplusplus-dev              # TOML config files
   nlohmann-json3-dev               # summary.json output

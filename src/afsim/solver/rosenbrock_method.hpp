@@ -1,0 +1,402 @@
+#pragma once
+// RosenbrockStepper: a linearly implicit (Rosenbrock) one-step method with an embedded error
+// estimate and a dense output, for stiff non-autonomous systems y' = f(t, y) with an exact
+// Jacobian. The stepper shape is that of one_step_method.hpp.
+//
+// Method: RODAS4 of E. Hairer & G. Wanner, "Solving Ordinary Differential Equations II. Stiff
+// and Differential-Algebraic Problems", 2nd ed., Springer 1996, Sec. IV.7 (Table 7.1 method,
+// pp. 420-426), in the transformed variables U_i of Hairer's Fortran code rodas.f (version of
+// October 28, 1996; http://www.unige.ch/~hairer/prog/stiff/rodas.f), whose subroutine ROCOE
+// with METH = 1 ("COEFFICIENTS FOR RODAS4") gives every coefficient below, digit for digit
+// (checked against the f2c translation of rodas.f and against the Boost.Odeint and Numerical
+// Recipes 3 ports, which carry the same numbers). With J = df/dy(t0, y0), gamma = 0.25, each
+// of the s = 6 stages solves
+//
+//   (I / (gamma h) - J) U_i = f(t0 + c_i h, y0 + sum_{j<i} a_ij U_j)
+//                             + sum_{j<i} (C_ij / h) U_j + d_i h df/dt(t0, y0).
+//
+// The method is stiffly accurate: y1 = y0 + sum_{j<6} a_6j U_j + U_6, and the argument of the
+// last stage, yhat = y0 + sum_{j<6} a_6j U_j, is the embedded order-3 solution, so the error
+// estimate is y1 - yhat = U_6 (rodas.f: ERR from AK6). Order 4, embedded order 3, L-stable.
+//
+// Dense output on [t0, t0 + h] (rodas.f's CONTRO, order 3), s = (t - t0) / h:
+//   y(t) = (1 - s) y0 + s (y1 + (1 - s) (q1 + s q2)),   q_k = sum_{j<=5} D_kj U_j.
+//
+// Step control (rodas.f): err = error_norm (weighted RMS of U_6, one_step_method.hpp);
+// fac = clamp(err^(1/4) / 0.9, 1/6, 5), h_new = h / fac (so 0.2 <= h_new / h <= 6). An
+// accepted step (err <= 1) after an earlier accepted one also applies Gustafsson's predictive
+// controller, fac_G = (h_acc / h) (err^2 / err_acc)^(1/4) / 0.9 (same clamp), fac = max(fac,
+// fac_G), with h_acc, err_acc = max(0.01, err) of the previous accepted step; right after a
+// rejection the step does not grow. A rejected step is retried from (t0, y0) with h_new and
+// the same Jacobian (only I / (gamma h) - J is refactored). A singular matrix halves h (five
+// times at most, as rodas.f). A step attempt whose stages are not finite (f overflowed at a
+// trial state) is rejected with the largest reduction, 1/5.
+// A step that would end within 1.0001 h of t_limit ends exactly at t_limit (rodas.f's 1.0001);
+// the step proposed after such a truncated step is the controller's proposal from before the
+// truncation (rodas.f's HOPT), or larger if the truncated step's error allows it, or smaller
+// if that error asks for a step shorter than the truncated one.
+// First step: settings.h_initial_s, else Hairer's starting step estimate (HINIT of dopri5.f,
+// Hairer, Norsett & Wanner, Solving ODE I, Sec. II.4), which costs one extra f evaluation.
+//
+// Linear algebra: fixed size, no heap. NewtonMatrix is DenseLuNewtonMatrix<N> (the project's
+// DenseLu<N>, which skips the Jacobian's zeros) or EigenNewtonMatrix<N> (Eigen::PartialPivLU).
+// Measured at N = 22 on the circulation's analytic Jacobian at a mid-systole state (48 of
+// 484 entries non-zero), gamma h = 0.25e-3 s: forming I / (gamma h) - J, factoring it and
+// solving 6 times (one Rodas4 step attempt), CPU time, median of 5, Release, GCC 12, shared
+// 2-core machine (load ~2.7):
+//   DenseLuNewtonMatrix<22>  2874 ns  (factor 782 ns, one solve 338 ns)
+//   EigenNewtonMatrix<22>    4842 ns  (factor 2469 ns, one solve 346 ns)
+//   build-rosenbrock/bench/bench_linear_algebra --benchmark_repetitions=5
+//       --benchmark_report_aggregates_only=true
+// DenseLu wins on the factorisation (it skips the zeros; Eigen's LU does not), so it
+// is the default (DefaultNewtonMatrix).
+//
+// Tableau: Method::tableau, a RosenbrockTableau (Rodas4 here); any stiffly accurate tableau
+// of this form works (the stage loop, error estimate and dense output are generic).
+#include <Eigen/Dense>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <type_traits>
+
+#include "afsim/solver/dense_lu.hpp"
+#include "afsim/solver/one_step_method.hpp"
+
+namespace afsim {
+
+/// Coefficients of a stiffly accurate Rosenbrock method in rodas.f's variables (see the top
+/// of the file): a[i][j], c[i][j] for j < i; alpha_i (the c_i of the stage times); d_i (the
+/// gamma_i of the df/dt term); dense[k][j] the rows of the dense-output polynomial.
+template <std::size_t S, std::size_t D>
+struct RosenbrockTableau {
+  static constexpr std::size_t stages = S;
+  static constexpr std::size_t dense_terms = D;
+  double gamma;
+  std::array<std::array<double, S>, S> a;
+  std::array<std::array<double, S>, S> c;
+  std::array<double, S> alpha;
+  std::array<double, S> d;
+  std::array<std::array<double, S>, D> dense;
+  int order;           ///< of y1
+  int embedded_order;  ///< of yhat; the controller's exponent is 1 / (embedded_order + 1)
+};
+
+/// RODAS4, rodas.f subroutine ROCOE, METH = 1 (Hairer & Wanner 1996, Sec. IV.7).
+struct Rodas4 {
+  static constexpr double a51 = 0.1221224509226641e+01;
+  static constexpr double a52 = 0.6019134481288629e+01;
+  static constexpr double a53 = 0.1253708332932087e+02;
+  static constexpr double a54 = -0.6878860361058950e+00;
+  static constexpr RosenbrockTableau<6, 2> tableau{
+      0.25,
+      {{{},
+        {0.1544000000000000e+01},
+        {0.9466785280815826e+00, 0.2557011698983284e+00},
+        {0.3314825187068521e+01, 0.2896124015972201e+01, 0.9986419139977817e+00},
+        {a51, a52, a53, a54},
+        {a51, a52, a53, a54, 1.0}}},
+      {{{},
+        {-0.5668800000000000e+01},
+        {-0.2430093356833875e+01, -0.2063599157091915e+00},
+        {-0.1073529058151375e+00, -0.9594562251023355e+01, -0.2047028614809616e+02},
+        {0.7496443313967647e+01, -0.1024680431464352e+02, -0.3399990352819905e+02,
+         0.1170890893206160e+02},
+        {0.8083246795921522e+01, -0.7981132988064893e+01, -0.3152159432874371e+02,
+         0.1631930543123136e+02, -0.6058818238834054e+01}}},
+      {0.0, 0.386, 0.21, 0.63, 1.0, 1.0},
+      {0.25, -0.1043, 0.1035, -0.3620000000000023e-01, 0.0, 0.0},
+      {{{0.1012623508344586e+02, -0.7487995877610167e+01, -0.3480091861555747e+02,
+         -0.7992771707568823e+01, 0.1025137723295662e+01, 0.0},
+        {-0.6762803392801253e+00, 0.6087714651680015e+01, 0.1643084320892478e+02,
+         0.2476722511418386e+02, -0.6594389125716872e+01, 0.0}}},
+      4,
+      3};
+};
+
+/// I / (gamma h) - J with the project's DenseLu<N> (column-major, skips zeros of the matrix).
+template <std::size_t N>
+class DenseLuNewtonMatrix {
+ public:
+  /// Forms diag I - J (J row-major) and factors it; false if a pivot is zero.
+  bool factor(const double* jacobian_rowmajor, double diag) {
+    for (std::size_t j = 0; j < N; ++j)
+      for (std::size_t i = 0; i < N; ++i)
+        a_[j * N + i] = (i == j ? diag : 0.0) - jacobian_rowmajor[i * N + j];
+    return lu_.factor(a_.data()) == 0;
+  }
+  /// b <- (diag I - J)^-1 b.
+  void solve(double* b) const { lu_.solve(a_.data(), b); }
+
+ private:
+  std::array<double, N * N> a_{};
+  DenseLu<N> lu_;
+};
+
+/// I / (gamma h) - J with Eigen's fixed-size PartialPivLU.
+template <std::size_t N>
+class EigenNewtonMatrix {
+  using Matrix = Eigen::Matrix<double, static_cast<int>(N), static_cast<int>(N)>;
+  using RowMajorMatrix =
+      Eigen::Matrix<double, static_cast<int>(N), static_cast<int>(N), Eigen::RowMajor>;
+  using Vector = Eigen::Matrix<double, static_cast<int>(N), 1>;
+
+ public:
+  bool factor(const double* jacobian_rowmajor, double diag) {
+    const Eigen::Map<const RowMajorMatrix> jac(jacobian_rowmajor);
+    lu_.compute(diag * Matrix::Identity() - jac);
+    // PartialPivLU does not report singularity: a zero (or non-finite) pivot on U's diagonal.
+    const auto u_diag = lu_.matrixLU().diagonal();
+    for (Eigen::Index k = 0; k < u_diag.size(); ++k)
+      if (!(std::fabs(u_diag[k]) > 0.0) || !std::isfinite(u_diag[k])) return false;
+    return true;
+  }
+  void solve(double* b) const {
+    Eigen::Map<Vector> v(b);
+    const Vector x = lu_.solve(v);  // a copy: the solve must not alias its right-hand side
+    v = x;
+  }
+
+ private:
+  Eigen::PartialPivLU<Matrix> lu_;
+};
+
+/// The default Newton-matrix solver: DenseLu, 1.7x faster than Eigen per Rodas4 step at N = 22
+/// (see the top of the file).
+template <std::size_t N>
+using DefaultNewtonMatrix = DenseLuNewtonMatrix<N>;
+
+template <std::size_t N, class Method = Rodas4, class NewtonMatrix = DefaultNewtonMatrix<N>>
+class RosenbrockStepper {
+  static constexpr const auto& kTab = Method::tableau;
+  static constexpr std::size_t kStages = std::remove_cvref_t<decltype(kTab)>::stages;
+  static constexpr std::size_t kDense = std::remove_cvref_t<decltype(kTab)>::dense_terms;
+  static constexpr double kSafety = 0.9;        // rodas.f SAFE
+  static constexpr double kFacMax = 5.0;        // rodas.f FAC1 = 1 / 0.2: h_new >= h / 5
+  static constexpr double kFacMin = 1.0 / 6.0;  // rodas.f FAC2 = 1 / 6:   h_new <= 6 h
+  static constexpr double kErrAccMin = 1e-2;    // rodas.f ERRACC = MAX(1.0D-2, ERR)
+  static constexpr int kMaxSingular = 5;        // rodas.f NSING.GE.5
+
+ public:
+  explicit RosenbrockStepper(const OneStepSettings<N>& settings) : settings_(settings) {}
+
+  void set_settings(const OneStepSettings<N>& settings) { settings_ = settings; }
+  const OneStepSettings<N>& settings() const { return settings_; }
+
+  /// Starts (or restarts after an event) at (t, y). The proposed step is kept; the
+  /// controller's history (Gustafsson) is not, since it belongs to the system before.
+  void reset(double t, const double* y) {
+    t_ = t_prev_ = t;
+    h_last_ = 0;
+    std::copy(y, y + N, y_.begin());
+    y0_ = y_;
+    have_history_ = false;
+  }
+
+  /// One accepted step from t() towards t_limit (> t()), ending exactly at t_limit if it
+  /// reaches it. On failure the state stays at t() and the status says why.
+  template <OdeSystemWithJacobian Sys>
+  StepStatus step(Sys& sys, double t_limit) {
+    if (!(t_limit > t_)) return StepStatus::step_too_small;
+    sys.rhs(t_, y_.data(), f0_.data());
+    ++counters_.rhs_evaluations;
+    sys.jacobian(t_, y_.data(), jac_.data());
+    ++counters_.jacobian_evaluations;
+    sys.time_derivative(t_, y_.data(), ft_.data());
+    if (!all_finite(f0_.data(), N) || !all_finite(jac_.data(), N * N) || !all_finite(ft_.data(), N))
+      return StepStatus::non_finite;
+
+    double h =
+        h_ > 0 ? h_
+               : (settings_.h_initial_s > 0 ? settings_.h_initial_s : initial_step(sys, t_limit));
+    if (settings_.h_max_s > 0) h = std::min(h, settings_.h_max_s);
+    bool rejected = false;
+    bool failed_non_finite = false;
+    std::int64_t rejections = 0;
+    int singular = 0;
+    for (;;) {
+      if (!(h >= settings_.h_min_s) || t_ + 0.1 * h == t_) {
+        h_ = h;
+        return failed_non_finite ? StepStatus::non_finite : StepStatus::step_too_small;
+      }
+      const bool reaches = t_ + 1.0001 * h >= t_limit;
+      const double h_step = reaches ? t_limit - t_ : h;
+      ++counters_.lu_decompositions;
+      if (!newton_.factor(jac_.data(), 1.0 / (kTab.gamma * h_step))) {
+        if (++singular >= kMaxSingular) {
+          h_ = h;
+          return StepStatus::singular_matrix;
+        }
+        h = 0.5 * h_step;
+        rejected = true;
+        continue;
+      }
+      const double err = attempt(sys, h_step);
+      const bool finite = std::isfinite(err) && all_finite(y_new_.data(), N);
+      constexpr double q = 1.0 / (kTab.embedded_order + 1);
+      double fac = finite ? std::clamp(std::pow(err, q) / kSafety, kFacMin, kFacMax) : kFacMax;
+      double h_new = h_step / fac;
+      if (finite && err <= 1.0) {
+        if (have_history_) {  // Gustafsson's predictive controller
+          const double fac_g = std::clamp(
+              (h_acc_ / h_step) * std::pow(err * err / err_acc_, q) / kSafety, kFacMin, kFacMax);
+          fac = std::max(fac, fac_g);
+          h_new = h_step / fac;
+        }
+        h_acc_ = h_step;
+        err_acc_ = std::max(kErrAccMin, err);
+        have_history_ = true;
+        accept(h_step, reaches ? t_limit : t_ + h_step);
+        if (reaches && h_new >= h_step) h_new = std::max(h_new, h);
+        if (settings_.h_max_s > 0) h_new = std::min(h_new, settings_.h_max_s);
+        if (rejected) h_new = std::min(h_new, h_step);
+        h_ = h_new;
+        ++counters_.accepted_steps;
+        return StepStatus::accepted;
+      }
+      ++counters_.rejected_steps;
+      rejected = true;
+      failed_non_finite = !finite;
+      h = h_new;
+      if (++rejections > settings_.max_rejections_per_step) {
+        h_ = h;
+        return failed_non_finite ? StepStatus::non_finite : StepStatus::too_many_rejections;
+      }
+    }
+  }
+
+  double t() const { return t_; }
+  double t_previous() const { return t_prev_; }
+  const double* y() const { return y_.data(); }
+
+  /// The interpolant of the last accepted step at t in [t_previous(), t()] (y() before any).
+  void dense(double t, double* y_out) const {
+    if (h_last_ == 0.0) {
+      std::copy(y_.begin(), y_.end(), y_out);
+      return;
+    }
+    const double s = (t - t_prev_) / h_last_;
+    for (std::size_t k = 0; k < N; ++k) {
+      double inner = q_[kDense - 1][k];
+      for (std::size_t r = kDense - 1; r-- > 0;) inner = q_[r][k] + s * inner;
+      y_out[k] = (1.0 - s) * y0_[k] + s * (y_[k] + (1.0 - s) * inner);
+    }
+  }
+
+  double proposed_step() const { return h_; }
+  const OneStepCounters& counters() const { return counters_; }
+
+  /// y1 - yhat of the last accepted step (the embedded solution is y() - error_estimate()).
+  const double* error_estimate() const { return u_[kStages - 1].data(); }
+
+ private:
+  static bool all_finite(const double* v, std::size_t n) {
+    double sum = 0;  // NaN or inf in any entry makes the sum non-finite
+    for (std::size_t i = 0; i < n; ++i) sum += v[i] * 0.0;
+    return sum == 0.0;
+  }
+
+  /// One attempt with the factored matrix: the stages U_i, y_new_ = y1, returns the error norm.
+  template <class Sys>
+  double attempt(Sys& sys, double h) {
+    for (std::size_t i = 0; i < kStages; ++i) {
+      const double* fi = f0_.data();
+      if (i > 0) {
+        for (std::size_t k = 0; k < N; ++k) {
+          double s = y_[k];
+          for (std::size_t j = 0; j < i; ++j) s += kTab.a[i][j] * u_[j][k];
+          arg_[k] = s;
+        }
+        sys.rhs(t_ + kTab.alpha[i] * h, arg_.data(), fi_.data());
+        ++counters_.rhs_evaluations;
+        fi = fi_.data();
+      }
+      std::array<double, kStages> hc{};
+      for (std::size_t j = 0; j < i; ++j) hc[j] = kTab.c[i][j] / h;
+      const double hd = h * kTab.d[i];
+      double* b = u_[i].data();
+      for (std::size_t k = 0; k < N; ++k) {
+        double s = fi[k] + hd * ft_[k];
+        for (std::size_t j = 0; j < i; ++j) s += hc[j] * u_[j][k];
+        b[k] = s;
+      }
+      newton_.solve(b);
+    }
+    // Stiffly accurate: the last stage's argument is the embedded solution, U_s the estimate.
+    const double* u_last = u_[kStages - 1].data();
+    for (std::size_t k = 0; k < N; ++k) y_new_[k] = arg_[k] + u_last[k];
+    return error_norm<N>(u_last, y_.data(), y_new_.data(), settings_.rtol, settings_.atol);
+  }
+
+  void accept(double h_step, double t_end) {
+    for (std::size_t r = 0; r < kDense; ++r)
+      for (std::size_t k = 0; k < N; ++k) {
+        double s = 0;
+        for (std::size_t j = 0; j < kStages; ++j) s += kTab.dense[r][j] * u_[j][k];
+        q_[r][k] = s;
+      }
+    y0_ = y_;
+    y_ = y_new_;
+    t_prev_ = t_;
+    t_ = t_end;
+    h_last_ = h_step;
+  }
+
+  /// HINIT of dopri5.f: h0 from |y0| / |f0|, then h1 from the change of f over an explicit
+  /// Euler step of h0, h = min(100 h0, h1), bounded by h_max and the distance to t_limit.
+  template <class Sys>
+  double initial_step(Sys& sys, double t_limit) {
+    double d0 = 0, d1 = 0;
+    for (std::size_t k = 0; k < N; ++k) {
+      const double sk = settings_.atol[k] + settings_.rtol * std::fabs(y_[k]);
+      d0 += (y_[k] / sk) * (y_[k] / sk);
+      d1 += (f0_[k] / sk) * (f0_[k] / sk);
+    }
+    d0 = std::sqrt(d0 / static_cast<double>(N));
+    d1 = std::sqrt(d1 / static_cast<double>(N));
+    double h0 = (d0 < 1e-5 || d1 < 1e-5) ? 1e-6 : 0.01 * d0 / d1;
+    h0 = std::min(h0, t_limit - t_);
+    if (settings_.h_max_s > 0) h0 = std::min(h0, settings_.h_max_s);
+    for (std::size_t k = 0; k < N; ++k) arg_[k] = y_[k] + h0 * f0_[k];
+    sys.rhs(t_ + h0, arg_.data(), fi_.data());
+    ++counters_.rhs_evaluations;
+    double d2 = 0;
+    for (std::size_t k = 0; k < N; ++k) {
+      const double sk = settings_.atol[k] + settings_.rtol * std::fabs(y_[k]);
+      const double r = (fi_[k] - f0_[k]) / sk;
+      d2 += r * r;
+    }
+    d2 = std::sqrt(d2 / static_cast<double>(N)) / h0;
+    const double dm = std::max(d1, d2);
+    const double h1 = (dm <= 1e-15 || !std::isfinite(dm))
+                          ? std::max(1e-6, h0 * 1e-3)
+                          : std::pow(0.01 / dm, 1.0 / (kTab.embedded_order + 1));
+    double h = std::min(100 * h0, h1);
+    if (settings_.h_max_s > 0) h = std::min(h, settings_.h_max_s);
+    return h;
+  }
+
+  OneStepSettings<N> settings_;
+  OneStepCounters counters_{};
+  double t_ = 0;
+  double t_prev_ = 0;
+  double h_ = 0;       // proposed next step (0: none yet)
+  double h_last_ = 0;  // length of the last accepted step (0: none since reset)
+  double h_acc_ = 0;
+  double err_acc_ = 0;
+  bool have_history_ = false;
+  std::array<double, N> y_{};
+  std::array<double, N> y0_{};  // state at t_prev_ (dense output)
+  std::array<double, N> y_new_{};
+  std::array<double, N> f0_{};
+  std::array<double, N> fi_{};
+  std::array<double, N> ft_{};
+  std::array<double, N> arg_{};
+  std::array<double, N * N> jac_{};  // row-major, at the start of the current step
+  std::array<std::array<double, N>, kStages> u_{};
+  std::array<std::array<double, N>, kDense> q_{};
+  NewtonMatrix newton_;
+};
+
+}  // namespace afsim
