@@ -2,7 +2,8 @@
 // embedded solution and the dense output on a smooth non-autonomous problem with a known
 // solution; stiff problems (Prothero-Robinson, Van der Pol mu = 1000 against CVODES); a
 // linear system against its matrix exponential; t_limit, reset() and the failure statuses.
-// The order, dense and status tests run with both Newton-matrix solvers (DenseLu, Eigen).
+// The order, dense and status tests run with both Newton-matrix solvers (DenseLu, Eigen);
+// the orders, Prothero-Robinson and Van der Pol also with the Rodas5P tableau.
 // Eigen checks at run time that it never allocates while is_malloc_allowed() is false; its
 // assertions are reported as exceptions here (eigen_assert is otherwise off under NDEBUG).
 #define EIGEN_RUNTIME_NO_MALLOC
@@ -191,10 +192,10 @@ TEST(RosenbrockStepper, WithoutTheTimeDerivativeTheOrderDrops) {
 }
 
 /// One fixed step of size h from the exact solution at t0.
-template <class NewtonMatrix>
-Stepper3<NewtonMatrix> one_step_from_exact(double t0, double h) {
+template <class NewtonMatrix, class Method = Rodas4>
+RosenbrockStepper<3, Method, NewtonMatrix> one_step_from_exact(double t0, double h) {
   SmoothProblem sys;
-  Stepper3<NewtonMatrix> st(fixed_step<3>(h));
+  RosenbrockStepper<3, Method, NewtonMatrix> st(fixed_step<3>(h));
   const auto y0 = SmoothProblem::exact(t0);
   st.reset(t0, y0.data());
   EXPECT_EQ(st.step(sys, t0 + h), StepStatus::accepted);
@@ -340,9 +341,10 @@ struct VanDerPol {
   void time_derivative(double, const double*, double* out) const { out[0] = out[1] = 0; }
 };
 
-std::array<double, 2> van_der_pol_rodas4(double tol, double t_end, OneStepCounters* counters) {
+template <class Method = Rodas4>
+std::array<double, 2> van_der_pol_rosenbrock(double tol, double t_end, OneStepCounters* counters) {
   VanDerPol sys;
-  RosenbrockStepper<2> st(tolerances<2>(tol, tol));
+  RosenbrockStepper<2, Method> st(tolerances<2>(tol, tol));
   const std::array<double, 2> y0 = {2.0, 0.0};
   st.reset(0.0, y0.data());
   while (st.t() < t_end) {
@@ -400,8 +402,8 @@ std::array<double, 2> van_der_pol_cvodes(double tol, double t_end) {
 TEST(RosenbrockStepper, StiffVanDerPolMatchesTightReferencesOfItselfAndCvodes) {
   const double t_end = 2000;
   OneStepCounters c{};
-  const auto y = van_der_pol_rodas4(1e-6, t_end, &c);
-  const auto ref = van_der_pol_rodas4(1e-12, t_end, nullptr);
+  const auto y = van_der_pol_rosenbrock(1e-6, t_end, &c);
+  const auto ref = van_der_pol_rosenbrock(1e-12, t_end, nullptr);
   const auto cv = van_der_pol_cvodes(1e-12, t_end);
   // Measured: Rodas4 at 1e-6 took 604 steps (15 rejected); y - ref = (-4.8e-6, -4.8e-9),
   // ref - cvodes = (1.1e-9, 1.4e-12). Bounds about twice (ten times for the references) these.
@@ -641,6 +643,116 @@ void expect_singular_matrix() {
 TEST(RosenbrockStepper, ReturnsSingularMatrix) {
   expect_singular_matrix<DenseLuNewtonMatrix<5>>();
   expect_singular_matrix<EigenNewtonMatrix<5>>();
+}
+
+// ---------------------------------------------------------------------------------------
+// Rodas5P (Steinebach 2023) through the same stepper.
+TEST(Rodas5P, SolutionHasObservedOrderFive) {
+  SmoothProblem sys;
+  std::vector<double> hs, errs;
+  for (int k = 0; k < 5; ++k) {
+    const double h = 0.05 / std::pow(2.0, k);
+    RosenbrockStepper<3, Rodas5P> st(fixed_step<3>(h));
+    const auto y0 = SmoothProblem::exact(0.0);
+    st.reset(0.0, y0.data());
+    run_to(st, sys, 1.0);
+    const auto ye = SmoothProblem::exact(1.0);
+    hs.push_back(h);
+    errs.push_back(max_abs_diff<3>(st.y(), ye.data()));
+  }
+  // Measured: errors 1.30e-7, 4.61e-9, 1.52e-10, 4.84e-12, 1.55e-13, p = 4.93 (ratios 4.82,
+  // 4.93, 4.97, 4.96).
+  const double p = fitted_order(hs, errs);
+  EXPECT_NEAR(p, 5.0, 0.3);
+}
+
+TEST(Rodas5P, EmbeddedSolutionAndDenseOutputHaveOrderFour) {
+  const double t0 = 0.3;
+  std::vector<double> hs, main_err, emb_err, dense_err;
+  for (int k = 0; k < 4; ++k) {
+    const double h = 0.05 / std::pow(2.0, k);
+    const auto st = one_step_from_exact<DefaultNewtonMatrix<3>, Rodas5P>(t0, h);
+    const auto ye = SmoothProblem::exact(t0 + h);
+    std::array<double, 3> yhat{};
+    for (std::size_t i = 0; i < 3; ++i) yhat[i] = st.y()[i] - st.error_estimate()[i];
+    double e = 0;
+    for (double s : {0.25, 0.5, 0.75}) {
+      std::array<double, 3> yd{};
+      st.dense(t0 + s * h, yd.data());
+      const auto yx = SmoothProblem::exact(t0 + s * h);
+      e = std::max(e, max_abs_diff<3>(yd.data(), yx.data()));
+    }
+    hs.push_back(h);
+    main_err.push_back(max_abs_diff<3>(st.y(), ye.data()));
+    emb_err.push_back(max_abs_diff<3>(yhat.data(), ye.data()));
+    dense_err.push_back(e);
+  }
+  const double p_main = fitted_order(hs, main_err) - 1, p_emb = fitted_order(hs, emb_err) - 1,
+               p_dense = fitted_order(hs, dense_err) - 1;
+  // Measured: local errors 2.26e-8 ... 1.19e-13 (solution), 4.52e-7 ... 1.18e-11 (embedded),
+  // 6.12e-8 ... 1.40e-12 (dense); orders 4.85, 4.07, 4.14.
+  EXPECT_NEAR(p_main, 5.0, 0.3);
+  EXPECT_NEAR(p_emb, 4.0, 0.2);
+  EXPECT_NEAR(p_dense, 4.0, 0.2);
+}
+
+// On the stiff Prothero-Robinson problem Rodas5P keeps order 3 in the solution and its dense
+// output stays O(h^4) per step, where Rodas4 drops to 1 and O(h^3) (the aim of its
+// construction, Steinebach 2023).
+TEST(Rodas5P, StiffProtheroRobinsonKeepsItsOrder) {
+  std::vector<double> hs, y_err, dense_err;
+  for (int k = 0; k < 4; ++k) {
+    const double h = 0.4 / std::pow(2.0, k);
+    ProtheroRobinson sys;
+    RosenbrockStepper<1, Rodas5P> st(fixed_step<1>(h));
+    const double y0 = 0;
+    st.reset(0.0, &y0);
+    double worst_y = 0, worst_dense = 0;
+    while (st.t() < 2.0) {
+      ASSERT_EQ(st.step(sys, 2.0), StepStatus::accepted);
+      worst_y = std::max(worst_y, std::fabs(st.y()[0] - std::sin(st.t())));
+      for (double s : {0.25, 0.5, 0.75}) {
+        const double t = st.t_previous() + s * (st.t() - st.t_previous());
+        double yd = 0;
+        st.dense(t, &yd);
+        worst_dense = std::max(worst_dense, std::fabs(yd - std::sin(t)));
+      }
+    }
+    hs.push_back(h);
+    y_err.push_back(worst_y);
+    dense_err.push_back(worst_dense);
+  }
+  // Measured: solution 4.14e-10, 5.26e-11, 6.59e-12, 8.24e-13 (order 2.99); dense 6.92e-6,
+  // 4.36e-7, 2.73e-8, 1.71e-9 (exponent 4.00). Rodas4 at h = 0.1: 2.3e-9 and 1.3e-5.
+  EXPECT_NEAR(fitted_order(hs, y_err), 3.0, 0.2);
+  EXPECT_NEAR(fitted_order(hs, dense_err), 4.0, 0.2);
+
+  ProtheroRobinson sys;
+  RosenbrockStepper<1, Rodas5P> st(tolerances<1>(1e-6, 1e-6));
+  const double y0 = 0;
+  st.reset(0.0, &y0);
+  double worst = 0;
+  while (st.t() < 10.0) {
+    ASSERT_EQ(st.step(sys, 10.0), StepStatus::accepted);
+    worst = std::max(worst, std::fabs(st.y()[0] - std::sin(st.t())));
+  }
+  // Measured: worst 1.4e-7 (Rodas4 5.3e-7), 10 steps, no rejection.
+  EXPECT_LT(worst, 1e-6);
+  EXPECT_LT(st.counters().accepted_steps + st.counters().rejected_steps, 20);
+}
+
+TEST(Rodas5P, StiffVanDerPolMatchesTightReferencesOfItselfAndCvodes) {
+  const double t_end = 2000;
+  OneStepCounters c{};
+  const auto y = van_der_pol_rosenbrock<Rodas5P>(1e-6, t_end, &c);
+  const auto ref = van_der_pol_rosenbrock<Rodas5P>(1e-12, t_end, nullptr);
+  const auto cv = van_der_pol_cvodes(1e-12, t_end);
+  // Measured: 359 steps (17 rejected; Rodas4 604); y - ref = (-1.4e-6, -2.1e-9), ref - cvodes =
+  // (1.1e-9, 1.4e-12), ref - Rodas4's ref = 3e-12.
+  EXPECT_NEAR(ref[0], cv[0], 1e-8);
+  EXPECT_NEAR(ref[1], cv[1], 1e-11);
+  EXPECT_NEAR(y[0], ref[0], 3e-6);
+  EXPECT_NEAR(y[1], ref[1], 5e-9);
 }
 
 // No heap allocation inside step(): neither operator new nor Eigen's allocator, with either

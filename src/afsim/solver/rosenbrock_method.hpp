@@ -51,8 +51,12 @@
 // DenseLu wins on the factorisation (it skips the zeros; Eigen's LU does not), so it
 // is the default (DefaultNewtonMatrix).
 //
-// Tableau: Method::tableau, a RosenbrockTableau (Rodas4 here); any stiffly accurate tableau
-// of this form works (the stage loop, error estimate and dense output are generic).
+// Tableau: the Method template argument, Rodas4 (default) or Rodas5P (Steinebach 2023; 8
+// stages, order 5(4), dense output of order 4 (3 on a stiff Prothero-Robinson component,
+// where Rodas4's drops to 2), see struct Rodas5P); any stiffly accurate tableau of this form
+// works (the stage loop, error estimate, controller exponent and dense output are generic).
+// Cost per step attempt: s - 1 f evaluations, s solves, one LU; per step one f, one J, one
+// df/dt (s = 6 for Rodas4, 8 for Rodas5P).
 #include <Eigen/Dense>
 #include <algorithm>
 #include <array>
@@ -113,6 +117,55 @@ struct Rodas4 {
          0.2476722511418386e+02, -0.6594389125716872e+01, 0.0}}},
       4,
       3};
+};
+
+/// Rodas5P of G. Steinebach, "Construction of Rosenbrock-Wanner method Rodas5P and numerical
+/// benchmarks within the Julia Differential Equations package", BIT Numer. Math. 63, 27
+/// (2023): 8 stages, order 5, embedded order 4, stiffly accurate, with a dense output built to
+/// stay accurate on stiff (Prothero-Robinson) components. Coefficients in the variables above
+/// as published with the paper in Julia's OrdinaryDiffEq.jl (src/tableaus/
+/// rosenbrock_tableaus.jl, Rodas5PTableau; its perform_step and interpolant use the same U_i,
+/// a_ij, C_ij / h, d_i h df/dt, stiffly accurate end, and
+/// y(t) = (1 - s) y0 + s (y1 + (1 - s) (q1 + s (q2 + s q3))), q_k = sum_j H_(k+1)j U_j).
+struct Rodas5P {
+  static constexpr double a61 = -7.502846399306121;
+  static constexpr double a62 = 2.561846144803919;
+  static constexpr double a63 = -11.627539656261098;
+  static constexpr double a64 = -0.18268767659942256;
+  static constexpr double a65 = 0.030198172008377946;
+  static constexpr RosenbrockTableau<8, 3> tableau{
+      0.21193756319429014,
+      {{{},
+        {3.0},
+        {2.849394379747939, 0.45842242204463923},
+        {-6.954028509809101, 2.489845061869568, -10.358996098473584},
+        {2.8029986275628964, 0.5072464736228206, -0.3988312541770524, -0.04721187230404641},
+        {a61, a62, a63, a64, a65},
+        {a61, a62, a63, a64, a65, 1.0},
+        {a61, a62, a63, a64, a65, 1.0, 1.0}}},
+      {{{},
+        {-14.155112264123755},
+        {-17.97296035885952, -2.859693295451294},
+        {147.12150275711716, -1.41221402718213, 71.68940251302358},
+        {165.43517024871676, -0.4592823456491126, 42.90938336958603, -5.961986721573306},
+        {24.854864614690072, -3.0009227002832186, 47.4931110020768, 5.5814197821558125,
+         -0.6610691825249471},
+        {30.91273214028599, -3.1208243349937974, 77.79954646070892, 34.28646028294783,
+         -19.097331116725623, -28.087943162872662},
+        {37.80277123390563, -3.2571969029072276, 112.26918849496327, 66.9347231244047,
+         -40.06618937091002, -54.66780262877968, -9.48861652309627}}},
+      {0.0, 0.6358126895828704, 0.4095798393397535, 0.9769306725060716, 0.4288403609558664, 1.0,
+       1.0, 1.0},
+      {0.21193756319429014, -0.42387512638858027, -0.3384627126235924, 1.8046452872882734,
+       2.325825639765069, 0.0, 0.0, 0.0},
+      {{{25.948786856663858, -2.5579724845846235, 10.433815404888879, -2.3679251022685204,
+         0.524948541321073, 1.1241088310450404, 0.4272876194431874, -0.17202221070155493},
+        {-9.91568850695171, -0.9689944594115154, 3.0438037242978453, -24.495224566215796,
+         20.176138334709044, 15.98066361424651, -6.789040303419874, -6.710236069923372},
+        {11.419903575922262, 2.8879645146136994, 72.92137995996029, 80.12511834622643,
+         -52.072871366152654, -59.78993625266729, -0.15582684282751913, 4.883087185713722}}},
+      5,
+      4};
 };
 
 /// I / (gamma h) - J with the project's DenseLu<N> (column-major, skips zeros of the matrix).
