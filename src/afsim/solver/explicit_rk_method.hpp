@@ -1,0 +1,300 @@
+#pragma once
+// Explicit embedded Runge-Kutta one-step method: Dormand-Prince 5(4) with FSAL, PI step-size
+// control, dense output and stiffness detection, as in E. Hairer's dopri5.f.
+//
+// Method (Dormand & Prince 1980, J Comput Appl Math 6:19; Hairer, Norsett & Wanner, Solving ODEs
+// I, 2nd ed., Sec. II.5, Table 5.2): 7 stages, the 7th evaluated at the new solution, so it is the
+// first stage of the next step (FSAL: 6 evaluations per attempted step).
+//   k1 = f(t, y),  k_i = f(t + c_i h, y + h sum_j a_ij k_j)  (i = 2..6)
+//   y1 = y + h (a71 k1 + a73 k3 + a74 k4 + a75 k5 + a76 k6)          (order 5, local extrapolation)
+//   k7 = f(t + h, y1)
+//   err = h (e1 k1 + e3 k3 + e4 k4 + e5 k5 + e6 k6 + e7 k7)            (y1 - order-4 solution)
+// Dense output (Shampine 1986, dopri5.f's CONTD5), order 4, theta = (t - t_old) / h:
+//   y(theta) = r1 + theta (r2 + (1 - theta) (r3 + theta (r4 + (1 - theta) r5)))
+//   r1 = y0, r2 = y1 - y0, r3 = h k1 - r2, r4 = r2 - h k7 - r3,
+//   r5 = h (d1 k1 + d3 k3 + d4 k4 + d5 k5 + d6 k6 + d7 k7)
+// Step-size control (dopri5.f DOPCOR, Lund stabilisation, Sec. IV.2): with the weighted RMS norm
+// err of one_step_method.hpp,
+//   fac11 = err^(0.2 - 0.75 beta), fac = clamp(fac11 / err_old^beta / safe, 1/fac2, 1/fac1),
+//   h_new = h / fac;  beta = 0.04, safe = 0.9, fac1 = 0.2, fac2 = 10, err_old >= 1e-4.
+//   A rejected step retries with h / min(1/fac1, fac11 / safe) (no PI term); the step accepted
+//   right after a rejection may not propose a larger step than it took.
+// First step (h_initial_s == 0): dopri5.f's HINIT (one extra evaluation of f).
+// Stiffness detection (dopri5.f, Sec. IV.2): h |lambda| ~ h ||k7 - k6|| / ||y1 - y6|| (both stages
+// are at t + h); the stability boundary of DP5 on the negative real axis is ~3.3, and dopri5.f
+// flags h |lambda| > 3.25. Every accepted step is tested (dopri5.f tests every 1000th step, then
+// every step once one was flagged); a flagged step counts in counters().stiffness_detections and
+// the integration goes on.
+//
+// Coefficients: dopri5.f (Hairer & Wanner, version of April 25 1996, latest correction August 8
+// 2005, subroutine CDOPRI; https://www.unige.ch/~hairer/software.html), read from a public copy
+// of that file and checked against mrc-ide/dde src/dopri5_constants.h (same rationals).
+//
+// Departures from dopri5.f, all on the boundary of the one_step_method.hpp shape:
+//   - a step ending at t_limit (dopri5.f also stretches a step by up to 1% to land on it) ends at
+//     exactly t_limit; the proposed next step is not shrunk by that shortening: it is the larger
+//     of the controller's new step and the step the controller had asked for;
+//   - reset() restarts the PI history (err_old = 1e-4) and recomputes f at the new state, keeping
+//     the proposed step;
+//   - a non-finite f or new state ends step() with StepStatus::non_finite, t() and y() untouched
+//     (no retry with a smaller step: a NaN in the model is a defect, not a step-size problem);
+//   - the rejected-step counter counts every rejection (dopri5.f skips those before the first
+//     accepted step).
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+
+#include "afsim/solver/one_step_method.hpp"
+
+namespace afsim {
+
+/// Dormand-Prince 5(4) coefficients (dopri5.f, CDOPRI).
+struct DormandPrince5Tableau {
+  static constexpr double c2 = 0.2, c3 = 0.3, c4 = 0.8, c5 = 8.0 / 9.0;
+  static constexpr double a21 = 0.2;
+  static constexpr double a31 = 3.0 / 40.0, a32 = 9.0 / 40.0;
+  static constexpr double a41 = 44.0 / 45.0, a42 = -56.0 / 15.0, a43 = 32.0 / 9.0;
+  static constexpr double a51 = 19372.0 / 6561.0, a52 = -25360.0 / 2187.0, a53 = 64448.0 / 6561.0,
+                          a54 = -212.0 / 729.0;
+  static constexpr double a61 = 9017.0 / 3168.0, a62 = -355.0 / 33.0, a63 = 46732.0 / 5247.0,
+                          a64 = 49.0 / 176.0, a65 = -5103.0 / 18656.0;
+  static constexpr double a71 = 35.0 / 384.0, a73 = 500.0 / 1113.0, a74 = 125.0 / 192.0,
+                          a75 = -2187.0 / 6784.0, a76 = 11.0 / 84.0;
+  static constexpr double e1 = 71.0 / 57600.0, e3 = -71.0 / 16695.0, e4 = 71.0 / 1920.0,
+                          e5 = -17253.0 / 339200.0, e6 = 22.0 / 525.0, e7 = -1.0 / 40.0;
+  // Dense output of Shampine (1986).
+  static constexpr double d1 = -12715105075.0 / 11282082432.0, d3 = 87487479700.0 / 32700410799.0,
+                          d4 = -10690763975.0 / 1880347072.0, d5 = 701980252875.0 / 199316789632.0,
+                          d6 = -1453857185.0 / 822651844.0, d7 = 69997945.0 / 29380423.0;
+};
+
+template <std::size_t N>
+class ExplicitRkStepper {
+ public:
+  using Tableau = DormandPrince5Tableau;
+
+  // Controller constants of dopri5.f (WORK(2..5) defaults).
+  static constexpr double kSafety = 0.9;
+  static constexpr double kFacMin = 0.2;   ///< fac1: h_new / h >= 0.2
+  static constexpr double kFacMax = 10.0;  ///< fac2: h_new / h <= 10
+  static constexpr double kBeta = 0.04;    ///< Lund stabilisation exponent
+  static constexpr double kStiffnessBound = 3.25;
+
+  explicit ExplicitRkStepper(const OneStepSettings<N>& settings) : settings_(settings) {}
+
+  /// Start (or restart after an event) at (t, y): f is recomputed at the next step, the PI
+  /// history is cleared, the proposed step size (if any) is kept.
+  void reset(double t, const double* y) {
+    t_ = t;
+    t_prev_ = t;
+    h_last_ = 0;
+    std::copy(y, y + N, y_.begin());
+    k1_valid_ = false;
+    err_old_ = 1e-4;
+    // Dense output on the empty step [t, t]: the constant y.
+    for (std::size_t i = 0; i < N; ++i) {
+      r_[0][i] = y_[i];
+      for (std::size_t j = 1; j < 5; ++j) r_[j][i] = 0;
+    }
+  }
+
+  /// One accepted step towards t_limit; rejected attempts are retried inside. t_limit <= t()
+  /// is no step at all: StepStatus::step_too_small, nothing changes.
+  template <OdeSystem S>
+  StepStatus step(S& sys, double t_limit) {
+    using T = Tableau;
+    if (!(t_limit > t_)) return StepStatus::step_too_small;
+    if (!k1_valid_) {
+      sys.rhs(t_, y_.data(), k1_.data());
+      ++counters_.rhs_evaluations;
+      if (!all_finite(k1_)) return StepStatus::non_finite;
+      k1_valid_ = true;
+    }
+    double h_max = settings_.h_max_s > 0 ? settings_.h_max_s : t_limit - t_;
+    if (h_proposed_ <= 0) {
+      h_proposed_ = settings_.h_initial_s > 0 ? settings_.h_initial_s : initial_step(sys, h_max);
+      if (!std::isfinite(h_proposed_)) return StepStatus::non_finite;
+    }
+    if (settings_.h_max_s > 0) h_proposed_ = std::min(h_proposed_, settings_.h_max_s);
+
+    bool rejected_before = false;
+    std::int64_t rejections = 0;
+    for (;;) {
+      const double h_ctrl = h_proposed_;
+      // 0.1 |h| <= |t| uround is dopri5.f's own "step size too small" test.
+      if (h_ctrl < settings_.h_min_s || 0.1 * h_ctrl <= std::fabs(t_) * 2.3e-16) {
+        return StepStatus::step_too_small;
+      }
+      double h = h_ctrl;
+      bool last = false;
+      if (t_ + 1.01 * h >= t_limit) {
+        h = t_limit - t_;
+        last = true;
+      }
+      const double t_new = last ? t_limit : t_ + h;
+
+      for (std::size_t i = 0; i < N; ++i) ys_[i] = y_[i] + h * T::a21 * k1_[i];
+      sys.rhs(t_ + T::c2 * h, ys_.data(), k2_.data());
+      for (std::size_t i = 0; i < N; ++i) ys_[i] = y_[i] + h * (T::a31 * k1_[i] + T::a32 * k2_[i]);
+      sys.rhs(t_ + T::c3 * h, ys_.data(), k3_.data());
+      for (std::size_t i = 0; i < N; ++i) {
+        ys_[i] = y_[i] + h * (T::a41 * k1_[i] + T::a42 * k2_[i] + T::a43 * k3_[i]);
+      }
+      sys.rhs(t_ + T::c4 * h, ys_.data(), k4_.data());
+      for (std::size_t i = 0; i < N; ++i) {
+        ys_[i] =
+            y_[i] + h * (T::a51 * k1_[i] + T::a52 * k2_[i] + T::a53 * k3_[i] + T::a54 * k4_[i]);
+      }
+      sys.rhs(t_ + T::c5 * h, ys_.data(), k5_.data());
+      for (std::size_t i = 0; i < N; ++i) {
+        y6_[i] = y_[i] + h * (T::a61 * k1_[i] + T::a62 * k2_[i] + T::a63 * k3_[i] +
+                              T::a64 * k4_[i] + T::a65 * k5_[i]);
+      }
+      sys.rhs(t_new, y6_.data(), k6_.data());
+      for (std::size_t i = 0; i < N; ++i) {
+        y1_[i] = y_[i] + h * (T::a71 * k1_[i] + T::a73 * k3_[i] + T::a74 * k4_[i] +
+                              T::a75 * k5_[i] + T::a76 * k6_[i]);
+      }
+      sys.rhs(t_new, y1_.data(), k7_.data());
+      counters_.rhs_evaluations += 6;
+      for (std::size_t i = 0; i < N; ++i) {
+        err_[i] = h * (T::e1 * k1_[i] + T::e3 * k3_[i] + T::e4 * k4_[i] + T::e5 * k5_[i] +
+                       T::e6 * k6_[i] + T::e7 * k7_[i]);
+      }
+      const double err =
+          error_norm<N>(err_.data(), y_.data(), y1_.data(), settings_.rtol, settings_.atol);
+      // A NaN in any stage reaches err (every stage feeds y1 or err through later stages);
+      // k7 and y1 are tested because a non-finite value there may leave err finite (inf/inf).
+      if (!std::isfinite(err) || !all_finite(y1_) || !all_finite(k7_)) {
+        return StepStatus::non_finite;
+      }
+
+      last_error_norm_ = err;
+      const double fac11 = std::pow(err, 0.2 - 0.75 * kBeta);
+      if (err <= 1.0) {
+        double fac = fac11 / std::pow(err_old_, kBeta);
+        fac = std::clamp(fac / kSafety, 1.0 / kFacMax, 1.0 / kFacMin);
+        double h_new = h / fac;
+        err_old_ = std::max(err, 1e-4);
+        ++counters_.accepted_steps;
+        detect_stiffness(h);
+        for (std::size_t i = 0; i < N; ++i) {
+          const double ydiff = y1_[i] - y_[i];
+          const double bspl = h * k1_[i] - ydiff;
+          r_[0][i] = y_[i];
+          r_[1][i] = ydiff;
+          r_[2][i] = bspl;
+          r_[3][i] = -h * k7_[i] + ydiff - bspl;
+          r_[4][i] = h * (T::d1 * k1_[i] + T::d3 * k3_[i] + T::d4 * k4_[i] + T::d5 * k5_[i] +
+                          T::d6 * k6_[i] + T::d7 * k7_[i]);
+        }
+        y_ = y1_;
+        k1_ = k7_;  // FSAL
+        t_prev_ = t_;
+        t_ = t_new;
+        h_last_ = h;
+        if (rejected_before) h_new = std::min(h_new, h);
+        if (last && h < h_ctrl) h_new = std::max(h_new, h_ctrl);
+        if (settings_.h_max_s > 0) h_new = std::min(h_new, settings_.h_max_s);
+        h_proposed_ = h_new;
+        return StepStatus::accepted;
+      }
+      ++counters_.rejected_steps;
+      ++rejections;
+      rejected_before = true;
+      h_proposed_ = h / std::min(1.0 / kFacMin, fac11 / kSafety);
+      if (rejections >= settings_.max_rejections_per_step) return StepStatus::too_many_rejections;
+    }
+  }
+
+  double t() const { return t_; }
+  double t_previous() const { return t_prev_; }
+  const double* y() const { return y_.data(); }
+
+  /// Interpolant of order 4 on [t_previous(), t()] (extrapolates outside it).
+  void dense(double t, double* y_out) const {
+    const double theta = h_last_ > 0 ? (t - t_prev_) / h_last_ : 0.0;
+    const double theta1 = 1.0 - theta;
+    for (std::size_t i = 0; i < N; ++i) {
+      y_out[i] = r_[0][i] +
+                 theta * (r_[1][i] + theta1 * (r_[2][i] + theta * (r_[3][i] + theta1 * r_[4][i])));
+    }
+  }
+
+  double proposed_step() const { return h_proposed_; }
+  const OneStepCounters& counters() const { return counters_; }
+
+  /// h |lambda| / 3.25 of the last accepted step (> 1: the step was stability-limited).
+  double last_stiffness_ratio() const { return stiffness_ratio_; }
+
+  /// Error norm (error_norm of one_step_method.hpp) of the last attempted step.
+  double last_error_norm() const { return last_error_norm_; }
+
+ private:
+  static bool all_finite(const std::array<double, N>& v) {
+    for (double x : v) {
+      if (!std::isfinite(x)) return false;
+    }
+    return true;
+  }
+
+  // dopri5.f HINIT with IORD = 5: h ~ 0.01 ||y|| / ||f||, refined by one explicit Euler step
+  // so that h^5 max(||f||, ||f'||) = 0.01. Its norms are weighted 2-norms (not RMS), as there.
+  template <OdeSystem S>
+  double initial_step(S& sys, double h_max) {
+    double dnf = 0;
+    double dny = 0;
+    for (std::size_t i = 0; i < N; ++i) {
+      const double sk = settings_.atol[i] + settings_.rtol * std::fabs(y_[i]);
+      dnf += (k1_[i] / sk) * (k1_[i] / sk);
+      dny += (y_[i] / sk) * (y_[i] / sk);
+    }
+    double h = (dnf <= 1e-10 || dny <= 1e-10) ? 1e-6 : std::sqrt(dny / dnf) * 0.01;
+    h = std::min(h, h_max);
+    for (std::size_t i = 0; i < N; ++i) ys_[i] = y_[i] + h * k1_[i];
+    sys.rhs(t_ + h, ys_.data(), k2_.data());
+    ++counters_.rhs_evaluations;
+    double der2 = 0;
+    for (std::size_t i = 0; i < N; ++i) {
+      const double sk = settings_.atol[i] + settings_.rtol * std::fabs(y_[i]);
+      const double d = (k2_[i] - k1_[i]) / sk;
+      der2 += d * d;
+    }
+    der2 = std::sqrt(der2) / h;
+    const double der12 = std::max(std::fabs(der2), std::sqrt(dnf));
+    const double h1 = der12 <= 1e-15 ? std::max(1e-6, h * 1e-3) : std::pow(0.01 / der12, 0.2);
+    return std::min({100 * h, h1, h_max});
+  }
+
+  void detect_stiffness(double h) {
+    double num = 0;
+    double den = 0;
+    for (std::size_t i = 0; i < N; ++i) {
+      num += (k7_[i] - k6_[i]) * (k7_[i] - k6_[i]);
+      den += (y1_[i] - y6_[i]) * (y1_[i] - y6_[i]);
+    }
+    // den == 0 (y1 == y6, e.g. f independent of y): no information; the step is not tested
+    // and the last estimate is kept, as in dopri5.f.
+    if (!(den > 0)) return;
+    stiffness_ratio_ = h * std::sqrt(num / den) / kStiffnessBound;
+    if (stiffness_ratio_ > 1.0) ++counters_.stiffness_detections;
+  }
+
+  OneStepSettings<N> settings_;
+  OneStepCounters counters_{};
+  double t_ = 0;
+  double t_prev_ = 0;
+  double h_last_ = 0;      ///< size of the last accepted step (dense output)
+  double h_proposed_ = 0;  ///< 0: none yet
+  double err_old_ = 1e-4;  ///< error norm of the last accepted step (PI term)
+  double stiffness_ratio_ = 0;
+  double last_error_norm_ = 0;
+  bool k1_valid_ = false;
+  std::array<double, N> y_{}, y1_{}, y6_{}, ys_{}, err_{};
+  std::array<double, N> k1_{}, k2_{}, k3_{}, k4_{}, k5_{}, k6_{}, k7_{};
+  std::array<std::array<double, N>, 5> r_{};
+};
+
+}  // namespace afsim
