@@ -520,38 +520,64 @@ TEST(ExplicitRkStepper, ResetRecomputesTheFirstStageAndKeepsTheStep) {
 }
 
 TEST(ExplicitRkStepper, NonFiniteRightHandSideIsReported) {
-  struct NanAfter {
-    double t_bad;
-    void rhs(double t, const double* y, double* out) const {
-      out[0] = t > t_bad ? std::numeric_limits<double>::quiet_NaN() : -y[0];
+  // A model that breaks for good: every attempt is non-finite, the step fails after
+  // max_rejections_per_step + 1 attempts with non_finite and leaves the state alone.
+  struct Breaks {
+    bool broken = false;
+    void rhs(double, const double* y, double* out) const {
+      out[0] = broken ? std::numeric_limits<double>::quiet_NaN() : -y[0];
     }
   };
   OneStepSettings<1> s;
   s.rtol = 1e-6;
   s.atol = {1e-6};
+  s.max_rejections_per_step = 5;
   ExplicitRkStepper<1> st(s);
-  NanAfter sys{0.5};
+  Breaks sys;
   const double y0 = 1.0;
   st.reset(0.0, &y0);
-  StepStatus status = StepStatus::accepted;
-  double t_before = 0;
-  double y_before = 0;
-  while (below_step_cap(st) && status == StepStatus::accepted && st.t() < 1.0) {
-    t_before = st.t();
-    y_before = st.y()[0];
-    status = st.step(sys, 1.0);
-  }
-  EXPECT_EQ(status, StepStatus::non_finite);
-  EXPECT_EQ(st.t(), t_before);  // the failed step leaves the state alone
+  for (int i = 0; i < 3; ++i) ASSERT_EQ(st.step(sys, 1.0), StepStatus::accepted);
+  const double t_before = st.t();
+  const double y_before = st.y()[0];
+  const auto evals = st.counters().rhs_evaluations;
+  sys.broken = true;
+  EXPECT_EQ(st.step(sys, 1.0), StepStatus::non_finite);
+  EXPECT_EQ(st.t(), t_before);
   EXPECT_EQ(st.y()[0], y_before);
-  EXPECT_LE(st.t(), 0.5);
+  EXPECT_EQ(st.counters().rejected_steps, 6);
+  EXPECT_EQ(st.counters().rhs_evaluations - evals, 6 * 6);  // the FSAL stage was still valid
 
-  // A non-finite initial state: the first stage is not finite.
+  // A non-finite initial state: the first stage is not finite, no step size can help.
   ExplicitRkStepper<1> st2(s);
+  sys.broken = false;
   const double y_nan = std::numeric_limits<double>::quiet_NaN();
   st2.reset(0.0, &y_nan);
   EXPECT_EQ(st2.step(sys, 1.0), StepStatus::non_finite);
   EXPECT_EQ(st2.counters().accepted_steps, 0);
+  EXPECT_EQ(st2.counters().rhs_evaluations, 1);
+}
+
+TEST(ExplicitRkStepper, RecoversFromANonFiniteTrialState) {
+  // f is undefined outside |y| <= 2 (a model's domain); y' = -y from 1 with a first step of 5
+  // puts the 4th stage at y = -15: that attempt is rejected with h / 5 and the run goes on.
+  struct Domain {
+    void rhs(double, const double* y, double* out) const {
+      out[0] = std::fabs(y[0]) > 2.0 ? std::numeric_limits<double>::quiet_NaN() : -y[0];
+    }
+  };
+  OneStepSettings<1> s;
+  s.rtol = 1e-8;
+  s.atol = {1e-8};
+  s.h_initial_s = 5.0;
+  ExplicitRkStepper<1> st(s);
+  Domain sys;
+  const double y0 = 1.0;
+  st.reset(0.0, &y0);
+  ASSERT_EQ(st.step(sys, 3.0), StepStatus::accepted);
+  EXPECT_GE(st.counters().rejected_steps, 1);
+  while (below_step_cap(st) && st.t() < 3.0) ASSERT_EQ(st.step(sys, 3.0), StepStatus::accepted);
+  measured("domain_final_error", std::fabs(st.y()[0] - std::exp(-3.0)));
+  EXPECT_NEAR(st.y()[0], std::exp(-3.0), 1e-8);  // measured 1.5e-9 (tolerance 1e-8)
 }
 
 TEST(ExplicitRkStepper, StepTooSmallAndTooManyRejections) {
@@ -573,7 +599,8 @@ TEST(ExplicitRkStepper, StepTooSmallAndTooManyRejections) {
   EXPECT_LT(st.t(), 1.0);
   EXPECT_GT(st.t(), 0.99);
 
-  // One allowed rejection and a first step far too large for the tolerance.
+  // One allowed rejection and a first step far too large for the tolerance: the second
+  // rejection (h = 0.9, then at most 0.9 / 5) ends the step.
   OneStepSettings<1> s2;
   s2.rtol = 1e-10;
   s2.atol = {1e-10};
@@ -583,7 +610,7 @@ TEST(ExplicitRkStepper, StepTooSmallAndTooManyRejections) {
   st2.reset(0.0, &y0);
   EXPECT_EQ(st2.step(sys, 2.0), StepStatus::too_many_rejections);
   EXPECT_EQ(st2.t(), 0.0);
-  EXPECT_EQ(st2.counters().rejected_steps, 1);
+  EXPECT_EQ(st2.counters().rejected_steps, 2);
 }
 
 TEST(ExplicitRkStepper, StepsDoNotAllocate) {

@@ -32,12 +32,18 @@
 //
 // Departures from dopri5.f, all on the boundary of the one_step_method.hpp shape:
 //   - a step ending at t_limit (dopri5.f also stretches a step by up to 1% to land on it) ends at
-//     exactly t_limit; the proposed next step is not shrunk by that shortening: it is the larger
-//     of the controller's new step and the step the controller had asked for;
+//     exactly t_limit; the proposed next step is not shrunk by that shortening: if the shortened
+//     step's error allows a step at least as long as it, the proposal is the larger of the
+//     controller's new step and the step the controller had asked for;
+//   - after a rejection the step does not grow beyond the step the controller asked for (dopri5.f:
+//     beyond the step taken, which is the same unless the step was shortened to t_limit);
 //   - reset() restarts the PI history (err_old = 1e-4) and recomputes f at the new state, keeping
 //     the proposed step;
-//   - a non-finite f or new state ends step() with StepStatus::non_finite, t() and y() untouched
-//     (no retry with a smaller step: a NaN in the model is a defect, not a step-size problem);
+//   - an attempt whose stages or new state are not finite (f overflowed or is undefined at a
+//     trial state of a too-long step) is rejected with the largest reduction, h / 5; when the
+//     rejections of one step exceed max_rejections_per_step, the step fails with non_finite if
+//     the last attempt was not finite, else too_many_rejections (as RosenbrockStepper). A
+//     non-finite f at the state itself fails at once. A failed step leaves t() and y() alone;
 //   - the rejected-step counter counts every rejection (dopri5.f skips those before the first
 //     accepted step).
 #include <algorithm>
@@ -112,9 +118,11 @@ class ExplicitRkStepper {
       if (!all_finite(k1_)) return StepStatus::non_finite;
       k1_valid_ = true;
     }
-    double h_max = settings_.h_max_s > 0 ? settings_.h_max_s : t_limit - t_;
     if (h_proposed_ <= 0) {
-      h_proposed_ = settings_.h_initial_s > 0 ? settings_.h_initial_s : initial_step(sys, h_max);
+      // dopri5.f bounds HINIT by HMAX (default XEND - X); here by both.
+      const double h_bound =
+          settings_.h_max_s > 0 ? std::min(settings_.h_max_s, t_limit - t_) : t_limit - t_;
+      h_proposed_ = settings_.h_initial_s > 0 ? settings_.h_initial_s : initial_step(sys, h_bound);
       if (!std::isfinite(h_proposed_)) return StepStatus::non_finite;
     }
     if (settings_.h_max_s > 0) h_proposed_ = std::min(h_proposed_, settings_.h_max_s);
@@ -167,13 +175,10 @@ class ExplicitRkStepper {
           error_norm<N>(err_.data(), y_.data(), y1_.data(), settings_.rtol, settings_.atol);
       // A NaN in any stage reaches err (every stage feeds y1 or err through later stages);
       // k7 and y1 are tested because a non-finite value there may leave err finite (inf/inf).
-      if (!std::isfinite(err) || !all_finite(y1_) || !all_finite(k7_)) {
-        return StepStatus::non_finite;
-      }
-
-      last_error_norm_ = err;
-      const double fac11 = std::pow(err, 0.2 - 0.75 * kBeta);
-      if (err <= 1.0) {
+      const bool finite = std::isfinite(err) && all_finite(y1_) && all_finite(k7_);
+      if (finite) last_error_norm_ = err;
+      const double fac11 = finite ? std::pow(err, 0.2 - 0.75 * kBeta) : 0.0;
+      if (finite && err <= 1.0) {
         double fac = fac11 / std::pow(err_old_, kBeta);
         fac = std::clamp(fac / kSafety, 1.0 / kFacMax, 1.0 / kFacMin);
         double h_new = h / fac;
@@ -195,17 +200,18 @@ class ExplicitRkStepper {
         t_prev_ = t_;
         t_ = t_new;
         h_last_ = h;
-        if (rejected_before) h_new = std::min(h_new, h);
-        if (last && h < h_ctrl) h_new = std::max(h_new, h_ctrl);
+        if (last && h < h_ctrl && h_new >= h) h_new = std::max(h_new, h_ctrl);
+        if (rejected_before) h_new = std::min(h_new, std::max(h, h_ctrl));
         if (settings_.h_max_s > 0) h_new = std::min(h_new, settings_.h_max_s);
         h_proposed_ = h_new;
         return StepStatus::accepted;
       }
       ++counters_.rejected_steps;
-      ++rejections;
       rejected_before = true;
-      h_proposed_ = h / std::min(1.0 / kFacMin, fac11 / kSafety);
-      if (rejections >= settings_.max_rejections_per_step) return StepStatus::too_many_rejections;
+      h_proposed_ = finite ? h / std::min(1.0 / kFacMin, fac11 / kSafety) : h * kFacMin;
+      if (++rejections > settings_.max_rejections_per_step) {
+        return finite ? StepStatus::too_many_rejections : StepStatus::non_finite;
+      }
     }
   }
 
