@@ -246,11 +246,12 @@ struct ArenstorfRun {
   OneStepCounters counters;
 };
 
+template <class Tableau = DormandPrince5Tableau>
 ArenstorfRun run_arenstorf(double tol) {
   OneStepSettings<4> s;
   s.rtol = tol;
   s.atol.fill(tol);
-  ExplicitRkStepper<4> st(s);
+  ExplicitRkStepper<4, Tableau> st(s);
   Arenstorf sys;
   st.reset(0.0, Arenstorf::y0.data());
   while (below_step_cap(st) && st.t() < Arenstorf::period) {
@@ -347,20 +348,39 @@ struct StiffCosine {
   void rhs(double t, const double* y, double* out) const { out[0] = -1e4 * (y[0] - std::cos(t)); }
 };
 
-TEST(ExplicitRkStepper, DetectsStiffness) {
+struct StiffRun {
+  OneStepCounters counters;
+  double max_ratio = 0;
+  double final_error = 0;
+};
+
+template <class Tableau = DormandPrince5Tableau>
+StiffRun run_stiff_cosine() {
   OneStepSettings<1> s;
   s.rtol = 1e-6;
   s.atol = {1e-6};
-  ExplicitRkStepper<1> st(s);
+  ExplicitRkStepper<1, Tableau> st(s);
   StiffCosine sys;
   const double y0 = 0.0;
   st.reset(0.0, &y0);
-  double max_ratio = 0;
+  StiffRun run;
   while (below_step_cap(st) && st.t() < 1.0) {
-    ASSERT_EQ(st.step(sys, 1.0), StepStatus::accepted);
-    max_ratio = std::fmax(max_ratio, st.last_stiffness_ratio());
+    if (st.step(sys, 1.0) != StepStatus::accepted) {
+      ADD_FAILURE() << "step failed at t = " << st.t();
+      break;
+    }
+    run.max_ratio = std::fmax(run.max_ratio, st.last_stiffness_ratio());
   }
-  const auto& c = st.counters();
+  run.counters = st.counters();
+  // y -> (cos t + 1e-4 sin t) / (1 + 1e-8) once the transient has decayed.
+  run.final_error = std::fabs(st.y()[0] - (std::cos(1.0) + 1e-4 * std::sin(1.0)) / (1.0 + 1e-8));
+  return run;
+}
+
+TEST(ExplicitRkStepper, DetectsStiffness) {
+  const StiffRun run = run_stiff_cosine();
+  const auto& c = run.counters;
+  const double max_ratio = run.max_ratio;
   measured("stiff_accepted", static_cast<double>(c.accepted_steps));
   measured("stiff_rejected", static_cast<double>(c.rejected_steps));
   measured("stiff_detections", static_cast<double>(c.stiffness_detections));
@@ -372,11 +392,9 @@ TEST(ExplicitRkStepper, DetectsStiffness) {
   EXPECT_GT(c.stiffness_detections, 9 * c.accepted_steps / 10);
   EXPECT_GT(max_ratio, 1.0);
   EXPECT_LT(max_ratio, 1.5);
-  // y -> (cos t + 1e-4 sin t) / (1 + 1e-8) once the transient has decayed; measured error 4.2e-7,
-  // bound: the tolerance 1e-6.
-  const double exact = (std::cos(1.0) + 1e-4 * std::sin(1.0)) / (1.0 + 1e-8);
-  measured("stiff_final_error", std::fabs(st.y()[0] - exact));
-  EXPECT_NEAR(st.y()[0], exact, 1e-6);
+  // Measured error 4.2e-7 at t = 1; bound: the tolerance 1e-6.
+  measured("stiff_final_error", run.final_error);
+  EXPECT_LT(run.final_error, 1e-6);
 }
 
 TEST(ExplicitRkStepper, DoesNotFlagANonStiffProblem) {
@@ -632,6 +650,141 @@ TEST(ExplicitRkStepper, StepsDoNotAllocate) {
   st.reset(st.t(), yd.data());
   ASSERT_EQ(st.step(sys, 2.0), StepStatus::accepted);
   EXPECT_EQ(g_allocations.load(), before);
+}
+
+// ---- Tsitouras 5(4) on the same stepper ----
+
+TEST(Tsitouras5Tableau, IsConsistent) {
+  using T = Tsitouras5Tableau;
+  // Row sums = c (measured deviations <= 7.8e-16), sum of the error weights 0 (1.4e-17),
+  // b_i(1) = b_i (<= 2.7e-15), sum_i b_i(theta) = theta (column sums 1, 0, 0, 0: <= 1.4e-14,
+  // the r are O(90)).
+  for (std::size_t i = 1; i < 7; ++i) {
+    double row = 0;
+    for (double v : T::a[i]) row += v;
+    EXPECT_NEAR(row, T::c[i], 2e-15) << "row " << i;
+  }
+  double e_sum = 0;
+  for (double v : T::e) e_sum += v;
+  EXPECT_NEAR(e_sum, 0.0, 1e-16);
+  for (std::size_t i = 0; i < 7; ++i) {
+    const double b_at_1 = T::r[i][0] + T::r[i][1] + T::r[i][2] + T::r[i][3];
+    EXPECT_NEAR(b_at_1, T::a[6][i], 1e-14) << "stage " << i;
+  }
+  for (std::size_t p = 0; p < 4; ++p) {
+    double col = 0;
+    for (const auto& row : T::r) col += row[p];
+    EXPECT_NEAR(col, p == 0 ? 1.0 : 0.0, 5e-14) << "power " << p + 1;
+  }
+}
+
+TEST(Tsitouras5Stepper, FixedStepGlobalErrorIsOrderFive) {
+  // As for DP5 (same problem, same asymptotic range h = 1/16 .. 1/64): pairwise orders 6.1, 6.4,
+  // 6.2, 5.6, 5.2, 5.1 from h = 1 to 1/64.
+  const double t_end = 20.0;
+  std::vector<double> hs, errs;
+  for (int n : {320, 640, 1280}) {
+    const double h = t_end / n;
+    Tsitouras5Stepper<2> st(fixed_step_settings(h));
+    Riccati sys;
+    const auto y0 = Riccati::exact(0.0);
+    st.reset(0.0, y0.data());
+    while (below_step_cap(st) && st.t() < t_end) {
+      ASSERT_EQ(st.step(sys, t_end), StepStatus::accepted);
+    }
+    EXPECT_EQ(st.counters().accepted_steps, n);
+    hs.push_back(h);
+    errs.push_back(max_abs_diff(st.y(), Riccati::exact(t_end)));
+  }
+  const double order = fitted_order(hs, errs);
+  measured("tsit5_global_order", order);
+  // Measured: 5.15 (errors 3.2e-11 .. 2.6e-14, 0.6x DP5's).
+  EXPECT_GE(order, 4.7);
+  EXPECT_LE(order, 5.4);
+}
+
+TEST(Tsitouras5Stepper, EstimateAndDenseOutputAreOrderFour) {
+  const double t0 = 0.3;
+  std::vector<double> hs, est;
+  for (double h = 0.2; h > 0.02; h /= 2) {
+    Tsitouras5Stepper<2> st(unit_weight_settings(h));
+    Riccati sys;
+    const auto y0 = Riccati::exact(t0);
+    st.reset(t0, y0.data());
+    ASSERT_EQ(st.step(sys, 10.0), StepStatus::accepted);
+    hs.push_back(h);
+    est.push_back(st.last_error_norm());
+  }
+  const double est_order = fitted_order(hs, est);
+  measured("tsit5_estimate_local_exponent", est_order);
+  // Measured: 5.1 (pairwise 5.2, 5.1, 5.0).
+  EXPECT_GE(est_order, 4.7);
+  EXPECT_LE(est_order, 5.4);
+  for (double theta : {0.25, 0.5, 0.8}) {
+    std::vector<double> dh, derr;
+    for (double h = 0.1; h > 0.01; h /= 2) {
+      Tsitouras5Stepper<2> st(fixed_step_settings(h));
+      Riccati sys;
+      const auto y0 = Riccati::exact(t0);
+      st.reset(t0, y0.data());
+      ASSERT_EQ(st.step(sys, 10.0), StepStatus::accepted);
+      std::array<double, 2> yd{};
+      st.dense(t0 + theta * h, yd.data());
+      dh.push_back(h);
+      derr.push_back(max_abs_diff(yd.data(), Riccati::exact(t0 + theta * h)));
+    }
+    const double exponent = fitted_order(dh, derr);
+    measured("tsit5_dense_local_exponent_theta" + std::to_string(theta), exponent);
+    // Measured: 5.0 at theta = 0.25 and 0.8; 5.4 at 0.5, where the h^5 term is small here and
+    // the exponent falls to 5.1 at the smallest steps (order 4: local error h^5).
+    EXPECT_GE(exponent, 4.7) << "theta " << theta;
+  }
+  // The interpolant meets the step's ends.
+  Tsitouras5Stepper<2> st(fixed_step_settings(0.1));
+  Riccati sys;
+  const auto y0 = Riccati::exact(t0);
+  st.reset(t0, y0.data());
+  ASSERT_EQ(st.step(sys, 10.0), StepStatus::accepted);
+  std::array<double, 2> yd{};
+  st.dense(st.t_previous(), yd.data());
+  EXPECT_EQ(yd, y0);
+  st.dense(st.t(), yd.data());
+  EXPECT_NEAR(yd[0], st.y()[0], 1e-15);
+  EXPECT_NEAR(yd[1], st.y()[1], 1e-15);
+}
+
+TEST(Tsitouras5Stepper, AdaptiveArenstorfOrbitClosesToTheTolerance) {
+  const ArenstorfRun r7 = run_arenstorf<Tsitouras5Tableau>(1e-7);
+  const ArenstorfRun r10 = run_arenstorf<Tsitouras5Tableau>(1e-10);
+  measured("tsit5_arenstorf_tol1e-7_error", r7.position_error);
+  measured("tsit5_arenstorf_tol1e-7_rhs", static_cast<double>(r7.counters.rhs_evaluations));
+  measured("tsit5_arenstorf_tol1e-10_error", r10.position_error);
+  measured("tsit5_arenstorf_tol1e-10_rhs", static_cast<double>(r10.counters.rhs_evaluations));
+  // Measured: 1.4e-5 with 1496 evaluations at tol 1e-7 (DP5: 9.2e-6, 1442); 4.0e-10 with 5186
+  // at tol 1e-10 (DP5: 1.6e-8, 5060). Bounds: about 3x the measurement.
+  EXPECT_LT(r7.position_error, 4e-5);
+  EXPECT_LT(r10.position_error, 1.2e-9);
+  EXPECT_EQ(r7.counters.stiffness_detections, 0);
+  EXPECT_EQ(r10.counters.stiffness_detections, 0);
+  EXPECT_EQ(r7.counters.rhs_evaluations,
+            6 * (r7.counters.accepted_steps + r7.counters.rejected_steps) + 2);  // + HINIT
+}
+
+TEST(Tsitouras5Stepper, DetectsStiffness) {
+  const StiffRun run = run_stiff_cosine<Tsitouras5Tableau>();
+  const auto& c = run.counters;
+  measured("tsit5_stiff_accepted", static_cast<double>(c.accepted_steps));
+  measured("tsit5_stiff_detections", static_cast<double>(c.stiffness_detections));
+  measured("tsit5_stiff_max_ratio", run.max_ratio);
+  measured("tsit5_stiff_final_error", run.final_error);
+  // Measured: 2872 accepted, 3 rejected, 2843 flagged, largest ratio 1.36, error 1.6e-7. The
+  // stability boundary 3.51 (DP5: 3.31) makes 1e4 / 3.51 = 2850 steps the floor.
+  EXPECT_GT(c.accepted_steps, 2800);
+  EXPECT_LT(c.accepted_steps, run_stiff_cosine().counters.accepted_steps);
+  EXPECT_GT(c.stiffness_detections, 9 * c.accepted_steps / 10);
+  EXPECT_GT(run.max_ratio, 1.0);
+  EXPECT_LT(run.max_ratio, 1.5);
+  EXPECT_LT(run.final_error, 1e-6);
 }
 
 }  // namespace

@@ -1,6 +1,9 @@
 #pragma once
 // Explicit embedded Runge-Kutta one-step method: Dormand-Prince 5(4) with FSAL, PI step-size
-// control, dense output and stiffness detection, as in E. Hairer's dopri5.f.
+// control, dense output and stiffness detection, as in E. Hairer's dopri5.f. The same stepper
+// runs Tsitouras 5(4) (Tsitouras5Tableau, Tsitouras5Stepper<N>): 7 stages, FSAL, c6 = c7 = 1,
+// its own order-4 interpolant; controller, HINIT and stiffness test as for DP5 (the bound scaled
+// to its larger stability boundary).
 //
 // Method (Dormand & Prince 1980, J Comput Appl Math 6:19; Hairer, Norsett & Wanner, Solving ODEs
 // I, 2nd ed., Sec. II.5, Table 5.2): 7 stages, the 7th evaluated at the new solution, so it is the
@@ -9,6 +12,9 @@
 //   y1 = y + h (a71 k1 + a73 k3 + a74 k4 + a75 k5 + a76 k6)          (order 5, local extrapolation)
 //   k7 = f(t + h, y1)
 //   err = h (e1 k1 + e3 k3 + e4 k4 + e5 k5 + e6 k6 + e7 k7)            (y1 - order-4 solution)
+// (The code reads the tableau as arrays c[7], a[7][7] (row 7 = b) and e[7]; for DP5 it performs
+// dopri5.f's operations in dopri5.f's order: tests/solver/test_explicit_rk_method.cpp reproduces
+// dopri5.f's published Arenstorf output to its 10 printed digits and its evaluation count.)
 // Dense output (Shampine 1986, dopri5.f's CONTD5), order 4, theta = (t - t_old) / h:
 //   y(theta) = r1 + theta (r2 + (1 - theta) (r3 + theta (r4 + (1 - theta) r5)))
 //   r1 = y0, r2 = y1 - y0, r3 = h k1 - r2, r4 = r2 - h k7 - r3,
@@ -74,19 +80,85 @@ struct DormandPrince5Tableau {
   static constexpr double d1 = -12715105075.0 / 11282082432.0, d3 = 87487479700.0 / 32700410799.0,
                           d4 = -10690763975.0 / 1880347072.0, d5 = 701980252875.0 / 199316789632.0,
                           d6 = -1453857185.0 / 822651844.0, d7 = 69997945.0 / 29380423.0;
+
+  // The same, as the stepper reads them (row 7 of a is the solution weights b).
+  static constexpr std::array<double, 7> c = {0.0, c2, c3, c4, c5, 1.0, 1.0};
+  static constexpr std::array<std::array<double, 7>, 7> a = {{
+      {},
+      {a21},
+      {a31, a32},
+      {a41, a42, a43},
+      {a51, a52, a53, a54},
+      {a61, a62, a63, a64, a65},
+      {a71, 0.0, a73, a74, a75, a76},
+  }};
+  static constexpr std::array<double, 7> e = {e1, 0.0, e3, e4, e5, e6, e7};
+  static constexpr std::array<double, 7> d = {d1, 0.0, d3, d4, d5, d6, d7};
+  static constexpr bool kShampineDense = true;
+  /// dopri5.f's bound on h |lambda|; the stability boundary on the negative real axis is 3.3066.
+  static constexpr double kStiffnessBound = 3.25;
 };
 
-template <std::size_t N>
-class ExplicitRkStepper {
- public:
-  using Tableau = DormandPrince5Tableau;
+/// Tsitouras 5(4) (Ch. Tsitouras, Runge-Kutta pairs of order 5(4) satisfying only the first
+/// column simplifying assumption, Comput Math Appl 62 (2011) 770): 7 stages, FSAL, c6 = c7 = 1
+/// as DP5, with its free order-4 interpolant y(theta) = y0 + h sum_i b_i(theta) k_i,
+/// b_i(theta) = sum_j r_ij theta^j. Double-precision coefficients (a, c, the error weights
+/// btilde = b_hat - b with the paper's sign slip on the 7th corrected, and r) as in
+/// SciML/OrdinaryDiffEq.jl src/tableaus/low_order_rk_tableaus.jl (Tsit5ConstantCache,
+/// Tsit5Interp), which also lists them to 80 digits.
+struct Tsitouras5Tableau {
+  static constexpr std::array<double, 7> c = {0.0, 0.161, 0.327, 0.9, 0.9800255409045097, 1.0, 1.0};
+  static constexpr std::array<std::array<double, 7>, 7> a = {{
+      {},
+      {0.161},
+      {-0.008480655492356989, 0.335480655492357},
+      {2.8971530571054935, -6.359448489975075, 4.3622954328695815},
+      {5.325864828439257, -11.748883564062828, 7.4955393428898365, -0.09249506636175525},
+      {5.86145544294642, -12.92096931784711, 8.159367898576159, -0.071584973281401,
+       -0.028269050394068383},
+      {0.09646076681806523, 0.01, 0.4798896504144996, 1.379008574103742, -3.290069515436081,
+       2.324710524099774},
+  }};
+  static constexpr std::array<double, 7> e = {-0.00178001105222577714,
+                                              -0.0008164344596567469,
+                                              0.007880878010261995,
+                                              -0.1447110071732629,
+                                              0.5823571654525552,
+                                              -0.45808210592918697,
+                                              1.0 / 66.0};
+  /// r[i][j - 1]: coefficient of theta^j in b_i(theta).
+  static constexpr std::array<std::array<double, 4>, 7> r = {{
+      {1.0, -2.763706197274826, 2.9132554618219126, -1.0530884977290216},
+      {0.0, 0.13169999999999998, -0.2234, 0.1017},
+      {0.0, 3.9302962368947516, -5.941033872131505, 2.490627285651253},
+      {0.0, -12.411077166933676, 30.33818863028232, -16.548102889244902},
+      {0.0, 37.50931341651104, -88.1789048947664, 47.37952196281928},
+      {0.0, -27.896526289197286, 65.09189467479366, -34.87065786149661},
+      {0.0, 1.5, -4.0, 2.5},
+  }};
+  static constexpr bool kShampineDense = false;
+  /// The stability boundary on the negative real axis is 3.5068 (computed from the tableau);
+  /// the bound keeps dopri5.f's margin (3.25 / 3.3066 of DP5's boundary).
+  static constexpr double kStiffnessBound = 3.45;
+};
 
+template <std::size_t N, class Tableau = DormandPrince5Tableau>
+class ExplicitRkStepper;
+
+template <std::size_t N>
+using Tsitouras5Stepper = ExplicitRkStepper<N, Tsitouras5Tableau>;
+
+template <std::size_t N, class Tableau>
+class ExplicitRkStepper {
+  static_assert(Tableau::c[5] == 1.0 && Tableau::c[6] == 1.0,
+                "FSAL and the stiffness estimate need stages 6 and 7 at t + h");
+
+ public:
   // Controller constants of dopri5.f (WORK(2..5) defaults).
   static constexpr double kSafety = 0.9;
   static constexpr double kFacMin = 0.2;   ///< fac1: h_new / h >= 0.2
   static constexpr double kFacMax = 10.0;  ///< fac2: h_new / h <= 10
   static constexpr double kBeta = 0.04;    ///< Lund stabilisation exponent
-  static constexpr double kStiffnessBound = 3.25;
 
   explicit ExplicitRkStepper(const OneStepSettings<N>& settings) : settings_(settings) {}
 
@@ -113,9 +185,9 @@ class ExplicitRkStepper {
     using T = Tableau;
     if (!(t_limit > t_)) return StepStatus::step_too_small;
     if (!k1_valid_) {
-      sys.rhs(t_, y_.data(), k1_.data());
+      sys.rhs(t_, y_.data(), k_[0].data());
       ++counters_.rhs_evaluations;
-      if (!all_finite(k1_)) return StepStatus::non_finite;
+      if (!all_finite(k_[0])) return StepStatus::non_finite;
       k1_valid_ = true;
     }
     if (h_proposed_ <= 0) {
@@ -143,39 +215,31 @@ class ExplicitRkStepper {
       }
       const double t_new = last ? t_limit : t_ + h;
 
-      for (std::size_t i = 0; i < N; ++i) ys_[i] = y_[i] + h * T::a21 * k1_[i];
-      sys.rhs(t_ + T::c2 * h, ys_.data(), k2_.data());
-      for (std::size_t i = 0; i < N; ++i) ys_[i] = y_[i] + h * (T::a31 * k1_[i] + T::a32 * k2_[i]);
-      sys.rhs(t_ + T::c3 * h, ys_.data(), k3_.data());
-      for (std::size_t i = 0; i < N; ++i) {
-        ys_[i] = y_[i] + h * (T::a41 * k1_[i] + T::a42 * k2_[i] + T::a43 * k3_[i]);
-      }
-      sys.rhs(t_ + T::c4 * h, ys_.data(), k4_.data());
-      for (std::size_t i = 0; i < N; ++i) {
-        ys_[i] =
-            y_[i] + h * (T::a51 * k1_[i] + T::a52 * k2_[i] + T::a53 * k3_[i] + T::a54 * k4_[i]);
-      }
-      sys.rhs(t_ + T::c5 * h, ys_.data(), k5_.data());
-      for (std::size_t i = 0; i < N; ++i) {
-        y6_[i] = y_[i] + h * (T::a61 * k1_[i] + T::a62 * k2_[i] + T::a63 * k3_[i] +
-                              T::a64 * k4_[i] + T::a65 * k5_[i]);
-      }
-      sys.rhs(t_new, y6_.data(), k6_.data());
-      for (std::size_t i = 0; i < N; ++i) {
-        y1_[i] = y_[i] + h * (T::a71 * k1_[i] + T::a73 * k3_[i] + T::a74 * k4_[i] +
-                              T::a75 * k5_[i] + T::a76 * k6_[i]);
-      }
-      sys.rhs(t_new, y1_.data(), k7_.data());
+      // Stage 2 as dopri5.f writes it ((h a21) k1), the others as y + h (sum a_ij k_j), so that
+      // the DP5 path reproduces dopri5.f's arithmetic (zero coefficients add exact zeros).
+      for (std::size_t i = 0; i < N; ++i) ys_[i] = y_[i] + h * T::a[1][0] * k_[0][i];
+      sys.rhs(t_ + T::c[1] * h, ys_.data(), k_[1].data());
+      stage<2>(h, ys_);
+      sys.rhs(t_ + T::c[2] * h, ys_.data(), k_[2].data());
+      stage<3>(h, ys_);
+      sys.rhs(t_ + T::c[3] * h, ys_.data(), k_[3].data());
+      stage<4>(h, ys_);
+      sys.rhs(t_ + T::c[4] * h, ys_.data(), k_[4].data());
+      stage<5>(h, y6_);
+      sys.rhs(t_new, y6_.data(), k_[5].data());
+      stage<6>(h, y1_);
+      sys.rhs(t_new, y1_.data(), k_[6].data());
       counters_.rhs_evaluations += 6;
       for (std::size_t i = 0; i < N; ++i) {
-        err_[i] = h * (T::e1 * k1_[i] + T::e3 * k3_[i] + T::e4 * k4_[i] + T::e5 * k5_[i] +
-                       T::e6 * k6_[i] + T::e7 * k7_[i]);
+        double acc = T::e[0] * k_[0][i];
+        for (std::size_t j = 1; j < 7; ++j) acc += T::e[j] * k_[j][i];
+        err_[i] = h * acc;
       }
       const double err =
           error_norm<N>(err_.data(), y_.data(), y1_.data(), settings_.rtol, settings_.atol);
       // A NaN in any stage reaches err (every stage feeds y1 or err through later stages);
       // k7 and y1 are tested because a non-finite value there may leave err finite (inf/inf).
-      const bool finite = std::isfinite(err) && all_finite(y1_) && all_finite(k7_);
+      const bool finite = std::isfinite(err) && all_finite(y1_) && all_finite(k_[6]);
       if (finite) last_error_norm_ = err;
       const double fac11 = finite ? std::pow(err, 0.2 - 0.75 * kBeta) : 0.0;
       if (finite && err <= 1.0) {
@@ -185,18 +249,9 @@ class ExplicitRkStepper {
         err_old_ = std::max(err, 1e-4);
         ++counters_.accepted_steps;
         detect_stiffness(h);
-        for (std::size_t i = 0; i < N; ++i) {
-          const double ydiff = y1_[i] - y_[i];
-          const double bspl = h * k1_[i] - ydiff;
-          r_[0][i] = y_[i];
-          r_[1][i] = ydiff;
-          r_[2][i] = bspl;
-          r_[3][i] = -h * k7_[i] + ydiff - bspl;
-          r_[4][i] = h * (T::d1 * k1_[i] + T::d3 * k3_[i] + T::d4 * k4_[i] + T::d5 * k5_[i] +
-                          T::d6 * k6_[i] + T::d7 * k7_[i]);
-        }
+        prepare_dense(h);
         y_ = y1_;
-        k1_ = k7_;  // FSAL
+        k_[0] = k_[6];  // FSAL
         t_prev_ = t_;
         t_ = t_new;
         h_last_ = h;
@@ -222,17 +277,26 @@ class ExplicitRkStepper {
   /// Interpolant of order 4 on [t_previous(), t()] (extrapolates outside it).
   void dense(double t, double* y_out) const {
     const double theta = h_last_ > 0 ? (t - t_prev_) / h_last_ : 0.0;
-    const double theta1 = 1.0 - theta;
-    for (std::size_t i = 0; i < N; ++i) {
-      y_out[i] = r_[0][i] +
-                 theta * (r_[1][i] + theta1 * (r_[2][i] + theta * (r_[3][i] + theta1 * r_[4][i])));
+    if constexpr (Tableau::kShampineDense) {
+      const double theta1 = 1.0 - theta;
+      for (std::size_t i = 0; i < N; ++i) {
+        y_out[i] =
+            r_[0][i] +
+            theta * (r_[1][i] + theta1 * (r_[2][i] + theta * (r_[3][i] + theta1 * r_[4][i])));
+      }
+    } else {
+      for (std::size_t i = 0; i < N; ++i) {
+        y_out[i] = r_[0][i] +
+                   theta * (r_[1][i] + theta * (r_[2][i] + theta * (r_[3][i] + theta * r_[4][i])));
+      }
     }
   }
 
   double proposed_step() const { return h_proposed_; }
   const OneStepCounters& counters() const { return counters_; }
 
-  /// h |lambda| / 3.25 of the last accepted step (> 1: the step was stability-limited).
+  /// h |lambda| / Tableau::kStiffnessBound of the last accepted step (> 1: the step was
+  /// stability-limited).
   double last_stiffness_ratio() const { return stiffness_ratio_; }
 
   /// Error norm (error_norm of one_step_method.hpp) of the last attempted step.
@@ -246,6 +310,44 @@ class ExplicitRkStepper {
     return true;
   }
 
+  /// out = y + h sum_{j < S} a_Sj k_j: the argument of stage S + 1 (0-based row S of a).
+  template <std::size_t S>
+  void stage(double h, std::array<double, N>& out) const {
+    for (std::size_t i = 0; i < N; ++i) {
+      double acc = Tableau::a[S][0] * k_[0][i];
+      for (std::size_t j = 1; j < S; ++j) acc += Tableau::a[S][j] * k_[j][i];
+      out[i] = y_[i] + h * acc;
+    }
+  }
+
+  /// Coefficients of the interpolant of the step just accepted (y_ still the old state, y1_
+  /// the new one, k_ the stages).
+  void prepare_dense(double h) {
+    if constexpr (Tableau::kShampineDense) {
+      for (std::size_t i = 0; i < N; ++i) {
+        const double ydiff = y1_[i] - y_[i];
+        const double bspl = h * k_[0][i] - ydiff;
+        double acc = Tableau::d[0] * k_[0][i];
+        for (std::size_t j = 1; j < 7; ++j) acc += Tableau::d[j] * k_[j][i];
+        r_[0][i] = y_[i];
+        r_[1][i] = ydiff;
+        r_[2][i] = bspl;
+        r_[3][i] = -h * k_[6][i] + ydiff - bspl;
+        r_[4][i] = h * acc;
+      }
+    } else {
+      // Powers of theta: y(theta) = y0 + sum_p theta^p h sum_i r_ip k_i.
+      for (std::size_t i = 0; i < N; ++i) {
+        r_[0][i] = y_[i];
+        for (std::size_t p = 0; p < 4; ++p) {
+          double acc = Tableau::r[0][p] * k_[0][i];
+          for (std::size_t j = 1; j < 7; ++j) acc += Tableau::r[j][p] * k_[j][i];
+          r_[p + 1][i] = h * acc;
+        }
+      }
+    }
+  }
+
   // dopri5.f HINIT with IORD = 5: h ~ 0.01 ||y|| / ||f||, refined by one explicit Euler step
   // so that h^5 max(||f||, ||f'||) = 0.01. Its norms are weighted 2-norms (not RMS), as there.
   template <OdeSystem S>
@@ -254,18 +356,18 @@ class ExplicitRkStepper {
     double dny = 0;
     for (std::size_t i = 0; i < N; ++i) {
       const double sk = settings_.atol[i] + settings_.rtol * std::fabs(y_[i]);
-      dnf += (k1_[i] / sk) * (k1_[i] / sk);
+      dnf += (k_[0][i] / sk) * (k_[0][i] / sk);
       dny += (y_[i] / sk) * (y_[i] / sk);
     }
     double h = (dnf <= 1e-10 || dny <= 1e-10) ? 1e-6 : std::sqrt(dny / dnf) * 0.01;
     h = std::min(h, h_max);
-    for (std::size_t i = 0; i < N; ++i) ys_[i] = y_[i] + h * k1_[i];
-    sys.rhs(t_ + h, ys_.data(), k2_.data());
+    for (std::size_t i = 0; i < N; ++i) ys_[i] = y_[i] + h * k_[0][i];
+    sys.rhs(t_ + h, ys_.data(), k_[1].data());
     ++counters_.rhs_evaluations;
     double der2 = 0;
     for (std::size_t i = 0; i < N; ++i) {
       const double sk = settings_.atol[i] + settings_.rtol * std::fabs(y_[i]);
-      const double d = (k2_[i] - k1_[i]) / sk;
+      const double d = (k_[1][i] - k_[0][i]) / sk;
       der2 += d * d;
     }
     der2 = std::sqrt(der2) / h;
@@ -278,13 +380,13 @@ class ExplicitRkStepper {
     double num = 0;
     double den = 0;
     for (std::size_t i = 0; i < N; ++i) {
-      num += (k7_[i] - k6_[i]) * (k7_[i] - k6_[i]);
+      num += (k_[6][i] - k_[5][i]) * (k_[6][i] - k_[5][i]);
       den += (y1_[i] - y6_[i]) * (y1_[i] - y6_[i]);
     }
     // den == 0 (y1 == y6, e.g. f independent of y): no information; the step is not tested
     // and the last estimate is kept, as in dopri5.f.
     if (!(den > 0)) return;
-    stiffness_ratio_ = h * std::sqrt(num / den) / kStiffnessBound;
+    stiffness_ratio_ = h * std::sqrt(num / den) / Tableau::kStiffnessBound;
     if (stiffness_ratio_ > 1.0) ++counters_.stiffness_detections;
   }
 
@@ -299,7 +401,7 @@ class ExplicitRkStepper {
   double last_error_norm_ = 0;
   bool k1_valid_ = false;
   std::array<double, N> y_{}, y1_{}, y6_{}, ys_{}, err_{};
-  std::array<double, N> k1_{}, k2_{}, k3_{}, k4_{}, k5_{}, k6_{}, k7_{};
+  std::array<std::array<double, N>, 7> k_{};  ///< stages k1..k7 (k_[0] = f(t, y), FSAL)
   std::array<std::array<double, N>, 5> r_{};
 };
 
