@@ -21,7 +21,7 @@
 #include "afsim/analysis/index_catalog.hpp"
 #include "afsim/io/config_loader.hpp"
 #include "afsim/simulation/run.hpp"
-#include "afsim/solver/heart_integrator.hpp"
+#include "afsim/simulation/heart_integrator.hpp"
 
 namespace afsim {
 namespace {

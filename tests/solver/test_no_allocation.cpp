@@ -12,7 +12,7 @@
 #include "afsim/io/config_loader.hpp"
 #include "afsim/rhythm/beat_schedule.hpp"
 #include "afsim/rhythm/rr_generator.hpp"
-#include "afsim/solver/heart_integrator.hpp"
+#include "afsim/simulation/heart_integrator.hpp"
 
 namespace {
 std::atomic<long> g_allocations{0};

@@ -10,7 +10,7 @@
 #include "afsim/analysis/beat_indexes.hpp"
 #include "afsim/analysis/running_stats.hpp"
 #include "afsim/model/parameters.hpp"
-#include "afsim/solver/heart_integrator.hpp"
+#include "afsim/simulation/heart_integrator.hpp"
 
 namespace afsim {
 

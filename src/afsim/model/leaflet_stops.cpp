@@ -1,0 +1,87 @@
+#include "afsim/model/leaflet_stops.hpp"
+
+namespace afsim {
+
+namespace {
+// Offset so that a leaflet resting exactly on a stop is not an exact zero of its function
+// (a root solver would report a zero "at and very near" the previous root).
+constexpr double kStopRootOffset_rad = 1e-12;
+}  // namespace
+
+LeafletModes LeafletStops::initial_modes(const Circulation& c) {
+  LeafletModes m;
+  m.fill(c.ideal_valves() ? LeafletState::free : LeafletState::at_min);
+  return m;
+}
+
+void LeafletStops::event_functions(const Circulation& c, const LeafletModes& modes, const double* y,
+                                   const Derived& d, double* g) {
+  for (std::size_t k = 0; k < kValveCount; ++k) {
+    const Valve& v = c.valve(static_cast<ValveId>(k));
+    double& lo = g[2 * k];
+    double& hi = g[2 * k + 1];
+    if (v.ideal) {
+      lo = hi = 1.0;
+      continue;
+    }
+    switch (modes[k]) {
+      case LeafletState::free:
+        lo = y[state::theta_mi + k] - v.theta_min_rad + kStopRootOffset_rad;
+        hi = v.theta_max_rad - y[state::theta_mi + k] + kStopRootOffset_rad;
+        break;
+      case LeafletState::at_min:  // held while the force closes it; omega is 0 while held
+        lo = d.accel[k];
+        hi = 1.0;
+        break;
+      case LeafletState::at_max:  // held while the force opens it
+        lo = 1.0;
+        hi = -d.accel[k];
+        break;
+    }
+  }
+}
+
+LeafletTransitions LeafletStops::apply(const Circulation& c, LeafletModes& modes,
+                                       const int* directions, double* y, const Derived& d) {
+  LeafletTransitions out;
+  for (std::size_t k = 0; k < kValveCount; ++k) {
+    const Valve& v = c.valve(static_cast<ValveId>(k));
+    if (v.ideal) continue;
+    const int lo = directions[2 * k], hi = directions[2 * k + 1];
+    LeafletState& s = modes[k];
+    const LeafletState before = s;
+    double& theta = y[state::theta_mi + k];
+    double& omega = y[state::omega_mi + k];
+    if (s == LeafletState::free && lo < 0) {
+      theta = v.theta_min_rad;
+      omega = 0.0;
+      s = LeafletState::at_min;
+    } else if (s == LeafletState::free && hi < 0) {
+      theta = v.theta_max_rad;
+      omega = 0.0;
+      s = LeafletState::at_max;
+    } else if (s == LeafletState::at_min && lo > 0) {
+      s = LeafletState::free;
+    } else if (s == LeafletState::at_max && hi > 0) {
+      s = LeafletState::free;
+    }
+    if (s == before) continue;
+    out.any = true;
+    if (s == LeafletState::free) continue;
+    // Arrived at a stop: stay only if the net force presses the leaflet against it.
+    const double a = v.acceleration(theta, 0.0, d.dP[k], v.flow_ml_per_s(theta, d.dP[k]));
+    const bool held = (s == LeafletState::at_min) ? a <= 0 : a >= 0;
+    if (s == LeafletState::at_min) out.closed[k] = true;
+    if (!held) s = LeafletState::free;
+  }
+  return out;
+}
+
+void LeafletStops::release_pushed(const Circulation& c, LeafletModes& modes, const Derived& d) {
+  for (std::size_t k = 0; k < kValveCount; ++k)
+    if (!c.valve(static_cast<ValveId>(k)).ideal && modes[k] == LeafletState::at_min &&
+        d.accel[k] > 0)
+      modes[k] = LeafletState::free;
+}
+
+}  // namespace afsim

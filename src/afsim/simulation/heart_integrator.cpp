@@ -1,0 +1,164 @@
+#include "afsim/simulation/heart_integrator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "afsim/solver/cvodes_stepper.hpp"
+
+namespace afsim {
+
+HeartProblem::HeartProblem(const Parameters& p)
+    : circulation(p), modes(LeafletStops::initial_modes(circulation)) {}
+
+void HeartProblem::time_derivative(double t_s, const double* y, double* dfdt) {
+  // Forward difference in t at fixed y: t enters only through the chamber activations.
+  const double h = 1e-7 * std::fmax(1.0, std::fabs(t_s));
+  State f0{}, f1{};
+  circulation.derivatives(t_s, y, f0.data(), drive, modes);
+  circulation.derivatives(t_s + h, y, f1.data(), drive, modes);
+  for (std::size_t i = 0; i < kStateCount; ++i) dfdt[i] = (f1[i] - f0[i]) / h;
+}
+
+void HeartProblem::events(double t_s, const double* y, double* g) {
+  const Derived d = circulation.derived(t_s, y, drive);
+  LeafletStops::event_functions(circulation, modes, y, d, g);
+  BeatRecorder::event_functions(y, d, g + LeafletStops::kEventCount);
+}
+
+void HeartProblem::integrands(double t_s, const double* y, double* q) {
+  BeatRecorder::integrands(y, circulation.derived(t_s, y, drive), q);
+}
+
+namespace {
+StepperSettings stepper_settings(const Parameters& p) {
+  StepperSettings s;
+  s.rtol = p.solver.rtol;
+  s.atol.resize(kStateCount);
+  for (std::size_t i = 0; i < kStateCount; ++i)
+    s.atol[i] = p.solver.atol * typical_magnitude(p.solver.state_scale, i);
+  s.max_step_s = p.solver.max_step_s;
+  s.analytic_jacobian = p.solver.jacobian == JacobianMethod::analytic;
+  return s;
+}
+}  // namespace
+
+HeartIntegrator::HeartIntegrator(const Parameters& p)
+    : params_(p),
+      problem_(p),
+      recorder_(p.simulation.closure, p.simulation.end_diastole),
+      y_(problem_.circulation.initial_state()) {
+  stepper_ = std::make_unique<CvodesStepper>(problem_, stepper_settings(p), 0.0, y_.data());
+}
+
+HeartIntegrator::~HeartIntegrator() = default;
+
+void HeartIntegrator::fail(const std::string& what, const std::string& detail) const {
+  std::ostringstream os;
+  os.precision(6);
+  os << what << " at beat " << beat_index_ << ", t = " << t_ << " s";
+  if (!detail.empty()) os << " (" << detail << ")";
+  os << "; state:";
+  const auto& names = state_names();
+  for (std::size_t i = 0; i < kStateCount; ++i) os << ' ' << names[i] << '=' << y_[i];
+  throw SolverError(os.str());
+}
+
+SolverStatistics HeartIntegrator::statistics() const {
+  SolverStatistics s = stepper_->statistics();
+  s.events += events_;
+  return s;
+}
+
+void HeartIntegrator::take_integrals() {
+  stepper_->take_integrals(integrals_.data());
+  recorder_.add_integrals(integrals_.data());
+}
+
+void HeartIntegrator::handle_roots(std::vector<BeatMeasurements>& completed) {
+  ++events_;
+  const int* r = stepper_->root_directions();
+  const Derived d = problem_.circulation.derived(t_, y_.data(), problem_.drive);
+  const LeafletTransitions moved =
+      LeafletStops::apply(problem_.circulation, problem_.modes, r, y_.data(), d);
+  // Pressures and volumes do not depend on the leaflet angles, so d still describes the state
+  // after an impact reset theta and omega.
+  for (const ValveId v : {ValveId::mitral, ValveId::aortic})
+    if (moved.closed[static_cast<std::size_t>(v)]) recorder_.leaflet_closed(v, t_, y_.data(), d);
+  recorder_.events(r + LeafletStops::kEventCount, t_, y_.data(), d, completed);
+  if (moved.any) {
+    // Restart at every switch. An impact makes omega jump; a release keeps the right-hand side
+    // continuous in principle, but a multistep history past the root was computed with the
+    // leaflet held (continuing on it made CVODE's error test fail down to h ~ 1e-9 s).
+    take_integrals();
+    stepper_->reset(t_, y_.data());
+  }
+}
+
+void HeartIntegrator::run_beat(const Beat& beat, std::vector<BeatMeasurements>& completed,
+                               TraceSink* trace, double trace_dt_s) {
+  beat_index_ = beat.index;
+  problem_.drive = beat.drive;
+  t_ = beat.onset_s;
+  const double t_end = beat.onset_s + beat.rr_s;
+  {
+    const Derived d = problem_.circulation.derived(t_, y_.data(), problem_.drive);
+    recorder_.begin_beat(beat.onset_s, beat.rr_s, y_.data(), d);
+    if (t_ == 0.0) LeafletStops::release_pushed(problem_.circulation, problem_.modes, d);
+  }
+  // The right-hand side is continuous across the onset unless the previous beat was shorter
+  // than its own contraction and relaxation.
+  if (!activation_finished_ || t_ == 0.0) stepper_->reset(t_, y_.data());
+  activation_finished_ = beat.drive.ventricle.T_vcp_s + beat.drive.ventricle.T_vrp_s <= beat.rr_s;
+  stepper_->set_stop_time(t_end);
+
+  const std::int64_t steps_at_onset = stepper_->statistics().steps;
+  // Sample k of the beat is at onset + k dt (no accumulated rounding), for onset + k dt
+  // < t_end - dt/2, so a beat boundary never gets two samples.
+  std::int64_t k_sample = 0;
+  double next_sample = beat.onset_s;
+  const double last_sample = t_end - 0.5 * trace_dt_s;
+  while (true) {
+    // Samples due now are taken from the current state: a stepper cannot be asked for an
+    // output time that is not ahead of its current time.
+    while (trace && next_sample <= t_ + 1e-12 && next_sample < last_sample) {
+      Derived d;
+      State dy{};
+      problem_.circulation.derivatives(t_, y_.data(), dy.data(), problem_.drive, problem_.modes,
+                                       &d);
+      trace->sample(next_sample, y_, d);
+      next_sample = beat.onset_s + static_cast<double>(++k_sample) * trace_dt_s;
+    }
+    if (trace && next_sample >= last_sample) next_sample = t_end;
+    const double tout = trace ? std::min(next_sample, t_end) : t_end;
+    // The beat's calls (one per root and trace sample) share solver.max_steps_per_beat.
+    const std::int64_t used = stepper_->statistics().steps - steps_at_onset;
+    const AdvanceResult result = stepper_->advance(tout, params_.solver.max_steps_per_beat - used);
+    t_ = stepper_->t();
+    std::copy(stepper_->y(), stepper_->y() + kStateCount, y_.begin());
+    if (result == AdvanceResult::step_limit) {
+      std::ostringstream os;
+      os << "more than solver.max_steps_per_beat = " << params_.solver.max_steps_per_beat
+         << " solver steps in one beat";
+      fail(os.str(), stepper_->failure_detail());
+    }
+    if (result == AdvanceResult::failure) fail("solver failed", stepper_->failure_detail());
+    if (result == AdvanceResult::root) {
+      handle_roots(completed);
+      continue;
+    }
+    if (t_ >= t_end) break;
+  }
+  t_ = t_end;
+  take_integrals();
+  for (double v : y_)
+    if (!std::isfinite(v)) fail("non-finite state after beat", "");
+  recorder_.end_beat(y_.data(), problem_.circulation.derived(t_, y_.data(), problem_.drive),
+                     completed);
+}
+
+void HeartIntegrator::finish(std::vector<BeatMeasurements>& completed) {
+  recorder_.finish(completed);
+}
+
+}  // namespace afsim
