@@ -53,6 +53,9 @@ inline constexpr ChoiceTable<ClosureDefinition, 2> kClosures = {
 inline constexpr ChoiceTable<JacobianMethod, 2> kJacobianMethods = {
     {{"analytic", JacobianMethod::analytic},
      {"difference_quotient", JacobianMethod::difference_quotient}}};
+inline constexpr ChoiceTable<SolverMethod, 3> kSolverMethods = {{{"cvodes", SolverMethod::cvodes},
+                                                                 {"rodas4", SolverMethod::rodas4},
+                                                                 {"dopri5", SolverMethod::dopri5}}};
 inline constexpr ChoiceTable<EndDiastolePairing, 2> kEndDiastolePairings = {
     {{"following", EndDiastolePairing::following}, {"preceding", EndDiastolePairing::preceding}}};
 
@@ -144,6 +147,7 @@ void visit_parameters(P& p, V&& v) {
   v.number("initial", "P_pat_mmHg", ic.P_pat_mmHg, "mmHg", Range::closed(-50, 400));
   v.number("initial", "P_pvn_mmHg", ic.P_pvn_mmHg, "mmHg", Range::closed(-50, 400));
 
+  v.choice("solver", "method", p.solver.method, kSolverMethods);
   v.number("solver", "rtol", p.solver.rtol, "1", Range{0, 1e-2, true, false});
   v.number("solver", "atol", p.solver.atol, "1", Range{0, 1, true, false});
   v.number("solver", "max_step_s", p.solver.max_step_s, "s", Range::closed(0, 10));

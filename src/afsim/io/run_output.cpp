@@ -86,8 +86,7 @@ nlohmann::json summary_to_json(const RunSummary& s, const Parameters& p) {
   j["blood_volume"] = {{"initial_ml", s.volume_initial_ml},
                        {"final_ml", s.volume_final_ml},
                        {"max_drift_ml", s.volume_max_drift_ml}};
-  j["solver"] = {{"method", std::string("CVODES BDF, Newton, dense LU, ") +
-                                to_string(p.solver.jacobian) + " Jacobian"},
+  j["solver"] = {{"method", s.solver_method},
                  {"steps", s.solver.steps},
                  {"rhs_evaluations", s.solver.rhs_evaluations},
                  {"jacobian_evaluations", s.solver.jacobian_evaluations},

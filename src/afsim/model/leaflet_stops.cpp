@@ -2,12 +2,6 @@
 
 namespace afsim {
 
-namespace {
-// Offset so that a leaflet resting exactly on a stop is not an exact zero of its function
-// (a root solver would report a zero "at and very near" the previous root).
-constexpr double kStopRootOffset_rad = 1e-12;
-}  // namespace
-
 LeafletModes LeafletStops::initial_modes(const Circulation& c) {
   LeafletModes m;
   m.fill(c.ideal_valves() ? LeafletState::free : LeafletState::at_min);
@@ -15,7 +9,7 @@ LeafletModes LeafletStops::initial_modes(const Circulation& c) {
 }
 
 void LeafletStops::event_functions(const Circulation& c, const LeafletModes& modes, const double* y,
-                                   const Derived& d, double* g) {
+                                   const Derived& d, double impact_tolerance_rad, double* g) {
   for (std::size_t k = 0; k < kValveCount; ++k) {
     const Valve& v = c.valve(static_cast<ValveId>(k));
     double& lo = g[2 * k];
@@ -26,8 +20,8 @@ void LeafletStops::event_functions(const Circulation& c, const LeafletModes& mod
     }
     switch (modes[k]) {
       case LeafletState::free:
-        lo = y[state::theta_mi + k] - v.theta_min_rad + kStopRootOffset_rad;
-        hi = v.theta_max_rad - y[state::theta_mi + k] + kStopRootOffset_rad;
+        lo = y[state::theta_mi + k] - v.theta_min_rad + impact_tolerance_rad;
+        hi = v.theta_max_rad - y[state::theta_mi + k] + impact_tolerance_rad;
         break;
       case LeafletState::at_min:  // held while the force closes it; omega is 0 while held
         lo = d.accel[k];

@@ -8,6 +8,11 @@
 //            turns positive (the net force opens it); hi is inactive (1)
 //   at_max:  hi = -a0, released when the net force turns closing; lo inactive (1)
 // Ideal valves have no leaflet: both functions are inactive (1).
+// An impact counts `impact_tolerance_rad` past the stop (the free functions are offset by it):
+// a solver whose solution between steps is an interpolant must not see its round-off wiggle
+// around a stop, reached a moment ago, as a new impact (the grazing chatter of a leaflet
+// released with a net force near 0). CVODES uses 1e-12 rad, only to keep a leaflet that rests
+// exactly on a stop off an exact zero; the one-step methods use their angle tolerance.
 // At an impact theta is set to the stop and omega to 0 (an inelastic stop, so omega jumps and a
 // solver must restart); the leaflet then stays held only while the net force at rest presses it
 // against the stop, otherwise it is free at once (a grazing contact).
@@ -35,7 +40,7 @@ class LeafletStops {
 
   /// The kEventCount event functions at state y (d = c.derived at the same instant).
   static void event_functions(const Circulation& c, const LeafletModes& modes, const double* y,
-                              const Derived& d, double* g);
+                              const Derived& d, double impact_tolerance_rad, double* g);
 
   /// Applies the crossings `directions` (per event function: -1 fell through 0, +1 rose, 0 none)
   /// found at the current instant: impacts reset theta and omega in y, releases free leaflets.

@@ -20,5 +20,6 @@ const char* to_string(ContractilityModulation v) { return name_of(v, kModulation
 const char* to_string(ClosureDefinition v) { return name_of(v, kClosures); }
 const char* to_string(EndDiastolePairing v) { return name_of(v, kEndDiastolePairings); }
 const char* to_string(JacobianMethod v) { return name_of(v, kJacobianMethods); }
+const char* to_string(SolverMethod v) { return name_of(v, kSolverMethods); }
 
 }  // namespace afsim

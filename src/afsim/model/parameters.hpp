@@ -57,6 +57,8 @@ enum class ContractilityModulation { none, mean_preserving, absolute };
 enum class ClosureDefinition { flow, angle };
 enum class EndDiastolePairing { following, preceding };
 enum class JacobianMethod { analytic, difference_quotient };
+/// The integration method (solver/): CVODES BDF (the reference), Rodas4 (Rosenbrock), DOPRI5.
+enum class SolverMethod { cvodes, rodas4, dopri5 };
 
 struct HeartParameters {
   ChamberParameters la, lv, ra, rv;
@@ -116,6 +118,7 @@ struct StateScales {
 };
 
 struct SolverParameters {
+  SolverMethod method = SolverMethod::cvodes;
   double rtol = 0;
   double atol = 0;  ///< absolute tolerance relative to state_scale (dimensionless)
   StateScales state_scale;
@@ -153,5 +156,6 @@ const char* to_string(ContractilityModulation);
 const char* to_string(ClosureDefinition);
 const char* to_string(EndDiastolePairing);
 const char* to_string(JacobianMethod);
+const char* to_string(SolverMethod);
 
 }  // namespace afsim

@@ -5,11 +5,18 @@
 #include <sstream>
 
 #include "afsim/solver/cvodes_stepper.hpp"
+#include "afsim/solver/explicit_rk_method.hpp"
+#include "afsim/solver/one_step_stepper.hpp"
+#include "afsim/solver/rosenbrock_method.hpp"
 
 namespace afsim {
 
 HeartProblem::HeartProblem(const Parameters& p)
-    : circulation(p), modes(LeafletStops::initial_modes(circulation)) {}
+    : circulation(p),
+      modes(LeafletStops::initial_modes(circulation)),
+      impact_tolerance_rad(p.solver.method == SolverMethod::cvodes
+                               ? 1e-12
+                               : p.solver.atol * p.solver.state_scale.angle_rad) {}
 
 void HeartProblem::time_derivative(double t_s, const double* y, double* dfdt) {
   // Forward difference in t at fixed y: t enters only through the chamber activations.
@@ -22,7 +29,7 @@ void HeartProblem::time_derivative(double t_s, const double* y, double* dfdt) {
 
 void HeartProblem::events(double t_s, const double* y, double* g) {
   const Derived d = circulation.derived(t_s, y, drive);
-  LeafletStops::event_functions(circulation, modes, y, d, g);
+  LeafletStops::event_functions(circulation, modes, y, d, impact_tolerance_rad, g);
   BeatRecorder::event_functions(y, d, g + LeafletStops::kEventCount);
 }
 
@@ -41,6 +48,26 @@ StepperSettings stepper_settings(const Parameters& p) {
   s.analytic_jacobian = p.solver.jacobian == JacobianMethod::analytic;
   return s;
 }
+
+template <class Method>
+using HeartOneStepStepper =
+    OneStepStepper<Method, HeartProblem, kStateCount, HeartProblem::kEventCount,
+                   BeatRecorder::kIntegrandCount>;
+
+std::unique_ptr<Stepper> make_stepper(const Parameters& p, HeartProblem& problem, const State& y0) {
+  const StepperSettings s = stepper_settings(p);
+  switch (p.solver.method) {
+    case SolverMethod::cvodes:
+      break;
+    case SolverMethod::rodas4:
+      return std::make_unique<HeartOneStepStepper<RosenbrockStepper<kStateCount>>>(
+          problem, s, 0.0, y0.data(), "Rodas4 (Hairer & Wanner), analytic Jacobian, dense LU");
+    case SolverMethod::dopri5:
+      return std::make_unique<HeartOneStepStepper<ExplicitRkStepper<kStateCount>>>(
+          problem, s, 0.0, y0.data(), "Dormand-Prince 5(4), FSAL, PI control");
+  }
+  return std::make_unique<CvodesStepper>(problem, s, 0.0, y0.data());
+}
 }  // namespace
 
 HeartIntegrator::HeartIntegrator(const Parameters& p)
@@ -48,7 +75,7 @@ HeartIntegrator::HeartIntegrator(const Parameters& p)
       problem_(p),
       recorder_(p.simulation.closure, p.simulation.end_diastole),
       y_(problem_.circulation.initial_state()) {
-  stepper_ = std::make_unique<CvodesStepper>(problem_, stepper_settings(p), 0.0, y_.data());
+  stepper_ = make_stepper(p, problem_, y_);
 }
 
 HeartIntegrator::~HeartIntegrator() = default;

@@ -58,6 +58,7 @@ class HeartProblem final : public StepperProblem {
   Circulation circulation;
   LeafletModes modes{};
   BeatDrive drive{};
+  double impact_tolerance_rad = 0;  ///< see LeafletStops
 };
 
 class HeartIntegrator {

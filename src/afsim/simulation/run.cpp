@@ -105,6 +105,7 @@ RunSummary run_simulation(const Parameters& p, const RunOptions& opt) {
   out.rr_sd_s = rr.sd();
   out.volume_final_ml = integ.circulation().total_volume_ml(integ.state().data());
   out.solver = integ.statistics();
+  out.solver_method = integ.method_name();
   out.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return out;

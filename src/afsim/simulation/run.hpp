@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <functional>
 #include <stdexcept>
+#include <string>
 
 #include "afsim/analysis/beat_indexes.hpp"
 #include "afsim/analysis/running_stats.hpp"
@@ -58,6 +59,7 @@ struct RunSummary {
   double collected_time_s = 0;
   double volume_initial_ml = 0, volume_final_ml = 0, volume_max_drift_ml = 0;
   SolverStatistics solver;
+  std::string solver_method;  ///< the method that integrated the run, as the stepper names it
   double wall_seconds = 0;
 };
 
