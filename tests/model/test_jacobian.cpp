@@ -94,3 +94,44 @@ TEST(AnalyticJacobian, MatchesFiniteDifferencesAlongARun) {
 
 }  // namespace
 }  // namespace afsim
+
+namespace afsim {
+namespace {
+
+TEST(AnalyticTimeDerivative, MatchesFiniteDifferencesInTimeOverTheCycle) {
+  // df/dt at fixed y against a central difference in t, through contraction, relaxation and
+  // (NSR) the atrial bump, where de/dt is largest; at rest (e constant) it is exactly 0.
+  for (const char* preset : {"anselmino2015-af", "nsr"}) {
+    ConfigRequest req;
+    req.preset = preset;
+    const Parameters p = load_parameters(req);
+    const Circulation c(p);
+    BeatSchedule sched(p, make_rr_generator(p.rhythm, 3, 0));
+    const Beat b = sched.next();
+    State y = c.initial_state();
+    y[state::V_lv] = 120;
+    y[state::theta_ao] = 0.6;
+    y[state::theta_mi] = 0.4;
+    using L = LeafletState;
+    const std::array<L, kValveCount> lf = {L::free, L::free, L::free, L::free};
+    for (int k = 0; k < 200; ++k) {
+      const double t = b.onset_s + b.rr_s * (k + 0.5) / 200.0;
+      State a{}, fp{}, fm{};
+      c.time_derivative(t, y.data(), a.data(), b.drive, lf);
+      const double h = 1e-7;
+      c.derivatives(t + h, y.data(), fp.data(), b.drive, lf);
+      c.derivatives(t - h, y.data(), fm.data(), b.drive, lf);
+      double scale = 0;
+      for (std::size_t i = 0; i < kStateCount; ++i) scale = std::fmax(scale, std::fabs(a[i]));
+      for (std::size_t i = 0; i < kStateCount; ++i) {
+        const double fd = (fp[i] - fm[i]) / (2 * h);
+        // Measured: central-difference error ~1e-7 of the row scale away from the kinks.
+        EXPECT_NEAR(a[i], fd, 1e-5 * scale + 1e-9)
+            << preset << " t = " << t << " state " << state_names()[i];
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace afsim

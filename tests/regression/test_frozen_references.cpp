@@ -15,6 +15,7 @@
 #include <toml++/toml.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -71,7 +72,12 @@ struct Method {
   std::string name;
   std::vector<std::string> overrides;
 };
-std::vector<Method> methods() { return {{"cvodes", {}}}; }
+std::vector<Method> methods() {
+  return {{"cvodes", {"solver.method = \"cvodes\""}},
+          {"rodas4", {"solver.method = \"rodas4\""}},
+          {"rodas5p", {"solver.method = \"rodas5p\""}},
+          {"dopri5", {"solver.method = \"dopri5\""}}};
+}
 
 class TraceRecorder final : public TraceSink {
  public:
@@ -205,6 +211,54 @@ TEST(FrozenReferences, EveryReferenceCaseIsStillACase) {
       EXPECT_TRUE(found) << "reference-" << m.name << ".json has case '" << name
                          << "' that cases.toml no longer lists";
     }
+  }
+}
+
+// Different methods at the preset tolerances agree with CVODES (the reference method) to what
+// the tolerances allow, not to 1e-9. The frozen references of each method are compared with
+// each other (each run already matches its own reference to 1e-9 above). Bounds per method:
+// the worst relative difference measured over all cases (printed by this test), with margin.
+struct CrossBound {
+  const char* method;
+  double mean_relative;
+  double sd_relative;
+};
+// Measured (2026-12-16, preset tolerances rtol 1e-5, atol 3e-6): worst mean / SD difference
+//   rodas4  4.4e-4 / 4.9e-2   rodas5p 1.3e-3 / 5.3e-2   dopri5 4.7e-3 / 8.4e-2
+// all at P_lves or SW of the ideal-valve, flow-closure or 130 bpm cases (an end-systole on the
+// zero of dP_ao is the instant most sensitive to the solution's error).
+constexpr CrossBound kCrossBounds[] = {
+    {"rodas4", 1e-3, 1e-1},
+    {"rodas5p", 3e-3, 1e-1},
+    {"dopri5", 1e-2, 2e-1},
+};
+
+TEST(FrozenReferences, OneStepMethodsAgreeWithCvodes) {
+  if (update_mode()) GTEST_SKIP();
+  const nlohmann::json cv = load_reference({"cvodes", {}});
+  for (const CrossBound& b : kCrossBounds) {
+    const nlohmann::json other = load_reference({b.method, {}});
+    double worst_mean = 0, worst_sd = 0;
+    std::string where_mean, where_sd;
+    for (const Case& c : load_cases()) {
+      const auto& r0 = cv["cases"][c.name]["indexes"];
+      const auto& r1 = other["cases"][c.name]["indexes"];
+      for (std::size_t i = 0; i < kIndexCount; ++i) {
+        const std::string key(index_catalog()[i].key);
+        const double m0 = r0[key]["mean"], m1 = r1[key]["mean"];
+        const double s0 = r0[key]["sd"], s1 = r1[key]["sd"];
+        const double em = std::fabs(m1 - m0) / std::fabs(m0);
+        // SDs far below 1 % of the mean (periodic runs: the decaying transient) on the scale of 1 %
+        // of the mean.
+        const double es = std::fabs(s1 - s0) / std::fmax(std::fabs(s0), 1e-2 * std::fabs(m0));
+        if (em > worst_mean) worst_mean = em, where_mean = c.name + " " + key;
+        if (es > worst_sd) worst_sd = es, where_sd = c.name + " " + key;
+      }
+    }
+    std::printf("%-8s vs cvodes: worst mean %.3e (%s), worst sd %.3e (%s)\n", b.method, worst_mean,
+                where_mean.c_str(), worst_sd, where_sd.c_str());
+    EXPECT_LT(worst_mean, b.mean_relative) << b.method << ": " << where_mean;
+    EXPECT_LT(worst_sd, b.sd_relative) << b.method << ": " << where_sd;
   }
 }
 

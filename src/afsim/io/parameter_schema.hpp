@@ -53,8 +53,9 @@ inline constexpr ChoiceTable<ClosureDefinition, 2> kClosures = {
 inline constexpr ChoiceTable<JacobianMethod, 2> kJacobianMethods = {
     {{"analytic", JacobianMethod::analytic},
      {"difference_quotient", JacobianMethod::difference_quotient}}};
-inline constexpr ChoiceTable<SolverMethod, 3> kSolverMethods = {{{"cvodes", SolverMethod::cvodes},
+inline constexpr ChoiceTable<SolverMethod, 4> kSolverMethods = {{{"cvodes", SolverMethod::cvodes},
                                                                  {"rodas4", SolverMethod::rodas4},
+                                                                 {"rodas5p", SolverMethod::rodas5p},
                                                                  {"dopri5", SolverMethod::dopri5}}};
 inline constexpr ChoiceTable<EndDiastolePairing, 2> kEndDiastolePairings = {
     {{"following", EndDiastolePairing::following}, {"preceding", EndDiastolePairing::preceding}}};

@@ -68,8 +68,14 @@ Derived Circulation::derived(double t_s, const double* y, const BeatDrive& drive
   d.dP = {d.P_la - d.P_lv, d.P_lv - y[s::P_sas], d.P_ra - d.P_rv, d.P_rv - y[s::P_pas]};
   std::array<double, kValveCount> Q{};
   for (std::size_t k = 0; k < kValveCount; ++k) {
-    Q[k] = valves_[k].flow_ml_per_s(y[s::theta_mi + k], d.dP[k]);
-    d.accel[k] = valves_[k].acceleration(y[s::theta_mi + k], y[s::omega_mi + k], d.dP[k], Q[k]);
+    if (valves_[k].ideal) {
+      Q[k] = valves_[k].flow_ml_per_s(0.0, d.dP[k]);
+      d.accel[k] = 0.0;
+      continue;
+    }
+    const LeafletAngle th = LeafletAngle::of(y[s::theta_mi + k]);
+    Q[k] = valves_[k].flow_ml_per_s(th, d.dP[k]);
+    d.accel[k] = valves_[k].acceleration(th, y[s::omega_mi + k], d.dP[k], Q[k]);
   }
   d.Q_mi = Q[0];
   d.Q_ao = Q[1];
@@ -191,6 +197,27 @@ void Circulation::jacobian(double t_s, const double* y, double* J, const BeatDri
   at(s::P_pat, s::Q_pas) += 1.0 / pat_.C_ml_per_mmHg;
   rlc_rows(pat_, s::P_pat, s::Q_pat, s::P_pvn);
   at(s::P_pvn, s::Q_pat) += 1.0 / pvn_.C_ml_per_mmHg;
+}
+
+void Circulation::time_derivative(double t_s, const double* y, double* dfdt, const BeatDrive& drive,
+                                  const std::array<LeafletState, kValveCount>& leaflets) const {
+  namespace s = state;
+  constexpr std::size_t n = kStateCount;
+  std::array<double, n * n> J;
+  jacobian(t_s, y, J.data(), drive, leaflets);
+  const auto [ev, ea, lv] = activations(t_s, drive);
+  const std::array<std::pair<const Chamber*, const Activation*>, 4> chambers = {
+      {{&la_, &ea}, {&lv, &ev}, {&ra_, &ea}, {&rv_, &ev}}};
+  constexpr std::array<std::size_t, 4> volume = {s::V_la, s::V_lv, s::V_ra, s::V_rv};
+  std::fill(dfdt, dfdt + n, 0.0);
+  for (std::size_t c = 0; c < 4; ++c) {
+    const Chamber& ch = *chambers[c].first;
+    const Activation& a = *chambers[c].second;
+    if (a.de_dt_per_s == 0.0 || ch.E_active_mmHg_per_ml == 0.0) continue;
+    const double dP_dt = ch.E_active_mmHg_per_ml * a.de_dt_per_s * (y[volume[c]] - ch.V0_ml);
+    const double w = dP_dt / ch.elastance_mmHg_per_ml(a);
+    for (std::size_t i = 0; i < n; ++i) dfdt[i] += J[i * n + volume[c]] * w;
+  }
 }
 
 State Circulation::initial_state() const {

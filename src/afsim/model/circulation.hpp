@@ -112,6 +112,11 @@ class Circulation {
   /// Analytic Jacobian J[i * kStateCount + j] = d(dy_i/dt)/dy_j (row-major), same inputs.
   void jacobian(double t_s, const double* y, double* J, const BeatDrive& drive,
                 const std::array<LeafletState, kValveCount>& leaflets) const;
+  /// df/dt at fixed y (for Rosenbrock methods). t enters only through the chamber pressures,
+  /// dP_ch/dt = E_A,ch de/dt (V_ch - V0,ch), and f depends on V_ch only through P_ch, so
+  /// df/dt = sum_ch (df/dV_ch) (dP_ch/dt) / E_ch(t).
+  void time_derivative(double t_s, const double* y, double* dfdt, const BeatDrive& drive,
+                       const std::array<LeafletState, kValveCount>& leaflets) const;
   /// Algebraic quantities only (pressures, flows, valve forces).
   Derived derived(double t_s, const double* y, const BeatDrive& drive) const;
 

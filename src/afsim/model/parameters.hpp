@@ -57,8 +57,9 @@ enum class ContractilityModulation { none, mean_preserving, absolute };
 enum class ClosureDefinition { flow, angle };
 enum class EndDiastolePairing { following, preceding };
 enum class JacobianMethod { analytic, difference_quotient };
-/// The integration method (solver/): CVODES BDF (the reference), Rodas4 (Rosenbrock), DOPRI5.
-enum class SolverMethod { cvodes, rodas4, dopri5 };
+/// The integration method (solver/): CVODES BDF (the reference), Rodas4 and Rodas5P
+/// (Rosenbrock), DOPRI5 (explicit, to measure stiffness).
+enum class SolverMethod { cvodes, rodas4, rodas5p, dopri5 };
 
 struct HeartParameters {
   ChamberParameters la, lv, ra, rv;

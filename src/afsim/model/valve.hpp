@@ -26,6 +26,13 @@ namespace afsim {
 
 enum class LeafletState : std::uint8_t { free, at_min, at_max };
 
+/// cos and sin of a leaflet angle, computed once per evaluation (the flow and the
+/// acceleration both need them; sin 2 theta = 2 sin theta cos theta).
+struct LeafletAngle {
+  double cos = 1, sin = 0;
+  static LeafletAngle of(double theta_rad) { return {std::cos(theta_rad), std::sin(theta_rad)}; }
+};
+
 struct Valve {
   double CQ = 0, Kp = 0, Kf = 0, Kb = 0, Kv = 0;
   double theta_min_rad = 0, theta_max_rad = 0;
@@ -52,8 +59,9 @@ struct Valve {
     return v;
   }
 
-  double area_ratio(double theta_rad) const {
-    const double c = 1.0 - std::cos(theta_rad);
+  double area_ratio(double theta_rad) const { return area_ratio(LeafletAngle::of(theta_rad)); }
+  double area_ratio(const LeafletAngle& a) const {
+    const double c = 1.0 - a.cos;
     return c * c * inv_ar_norm;
   }
 
@@ -111,15 +119,23 @@ struct Valve {
 
   double flow_ml_per_s(double theta_rad, double dP_mmHg) const {
     if (ideal) return dP_mmHg > 0 ? CQ * signed_sqrt(dP_mmHg) : 0.0;
-    return CQ * area_ratio(theta_rad) * signed_sqrt(dP_mmHg);
+    return flow_ml_per_s(LeafletAngle::of(theta_rad), dP_mmHg);
+  }
+  double flow_ml_per_s(const LeafletAngle& th, double dP_mmHg) const {
+    if (ideal) return dP_mmHg > 0 ? CQ * signed_sqrt(dP_mmHg) : 0.0;
+    return CQ * area_ratio(th) * signed_sqrt(dP_mmHg);
   }
 
   /// Angular acceleration of a free leaflet [rad/s^2].
   double acceleration(double theta_rad, double omega_rad_per_s, double dP_mmHg,
                       double Q_ml_per_s) const {
-    const double c = std::cos(theta_rad);
+    return acceleration(LeafletAngle::of(theta_rad), omega_rad_per_s, dP_mmHg, Q_ml_per_s);
+  }
+  double acceleration(const LeafletAngle& th, double omega_rad_per_s, double dP_mmHg,
+                      double Q_ml_per_s) const {
+    const double c = th.cos;
     double a = Kp * dP_mmHg * c - Kf * omega_rad_per_s + Kb * Q_ml_per_s * c;
-    if (Q_ml_per_s > 0) a -= Kv * Q_ml_per_s * std::sin(2.0 * theta_rad);
+    if (Q_ml_per_s > 0) a -= Kv * Q_ml_per_s * (2.0 * th.sin * c);
     return a;
   }
 };

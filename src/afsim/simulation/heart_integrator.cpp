@@ -18,15 +18,6 @@ HeartProblem::HeartProblem(const Parameters& p)
                                ? 1e-12
                                : p.solver.atol * p.solver.state_scale.angle_rad) {}
 
-void HeartProblem::time_derivative(double t_s, const double* y, double* dfdt) {
-  // Forward difference in t at fixed y: t enters only through the chamber activations.
-  const double h = 1e-7 * std::fmax(1.0, std::fabs(t_s));
-  State f0{}, f1{};
-  circulation.derivatives(t_s, y, f0.data(), drive, modes);
-  circulation.derivatives(t_s + h, y, f1.data(), drive, modes);
-  for (std::size_t i = 0; i < kStateCount; ++i) dfdt[i] = (f1[i] - f0[i]) / h;
-}
-
 void HeartProblem::events(double t_s, const double* y, double* g) {
   const Derived d = circulation.derived(t_s, y, drive);
   LeafletStops::event_functions(circulation, modes, y, d, impact_tolerance_rad, g);
@@ -62,6 +53,9 @@ std::unique_ptr<Stepper> make_stepper(const Parameters& p, HeartProblem& problem
     case SolverMethod::rodas4:
       return std::make_unique<HeartOneStepStepper<RosenbrockStepper<kStateCount>>>(
           problem, s, 0.0, y0.data(), "Rodas4 (Hairer & Wanner), analytic Jacobian, dense LU");
+    case SolverMethod::rodas5p:
+      return std::make_unique<HeartOneStepStepper<RosenbrockStepper<kStateCount, Rodas5P>>>(
+          problem, s, 0.0, y0.data(), "Rodas5P (Steinebach 2023), analytic Jacobian, dense LU");
     case SolverMethod::dopri5:
       return std::make_unique<HeartOneStepStepper<ExplicitRkStepper<kStateCount>>>(
           problem, s, 0.0, y0.data(), "Dormand-Prince 5(4), FSAL, PI control");

@@ -51,7 +51,9 @@ class HeartProblem final : public StepperProblem {
   void jacobian(double t_s, const double* y, double* J) override {
     circulation.jacobian(t_s, y, J, drive, modes);
   }
-  void time_derivative(double t_s, const double* y, double* dfdt) override;
+  void time_derivative(double t_s, const double* y, double* dfdt) override {
+    circulation.time_derivative(t_s, y, dfdt, drive, modes);
+  }
   void events(double t_s, const double* y, double* g) override;
   void integrands(double t_s, const double* y, double* q) override;
 
