@@ -26,7 +26,7 @@
 #include "afsim/model/circulation.hpp"
 #include "afsim/rhythm/beat_schedule.hpp"
 #include "afsim/rhythm/rr_generator.hpp"
-#include "afsim/solver/heart_integrator.hpp"
+#include "afsim/simulation/heart_integrator.hpp"
 #include "afsim/solver/rosenbrock_method.hpp"
 
 namespace {

@@ -224,7 +224,7 @@ struct CrossBound {
   double sd_relative;
 };
 // Measured (2026-12-16, preset tolerances rtol 1e-5, atol 3e-6): worst mean / SD difference
-//   rodas4  4.4e-4 / 4.9e-2   rodas5p 1.3e-3 / 5.3e-2   dopri5 4.7e-3 / 8.4e-2
+//   rodas4  4.4e-4 / 4.9e-2   rodas5p 1.4e-3 / 5.3e-2   dopri5 4.5e-3 / 8.4e-2
 // all at P_lves or SW of the ideal-valve, flow-closure or 130 bpm cases (an end-systole on the
 // zero of dP_ao is the instant most sensitive to the solution's error).
 constexpr CrossBound kCrossBounds[] = {

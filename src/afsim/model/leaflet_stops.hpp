@@ -8,11 +8,12 @@
 //            turns positive (the net force opens it); hi is inactive (1)
 //   at_max:  hi = -a0, released when the net force turns closing; lo inactive (1)
 // Ideal valves have no leaflet: both functions are inactive (1).
-// An impact counts `impact_tolerance_rad` past the stop (the free functions are offset by it):
-// a solver whose solution between steps is an interpolant must not see its round-off wiggle
-// around a stop, reached a moment ago, as a new impact (the grazing chatter of a leaflet
-// released with a net force near 0). CVODES uses 1e-12 rad, only to keep a leaflet that rests
-// exactly on a stop off an exact zero; the one-step methods use their angle tolerance.
+// An impact counts `impact_tolerance_rad` past the stop (the free functions are offset by it;
+// the integrator passes the solver's absolute angle tolerance): a solution known only to that
+// tolerance must not see its own error around a stop reached a moment ago as a new impact. That
+// was the grazing chatter of a leaflet released with a net force near 0 (one-step methods on
+// their interpolant at every tolerance, CVODES at rtol 1e-2); the offset also keeps a leaflet
+// resting exactly on a stop off an exact zero of its function.
 // At an impact theta is set to the stop and omega to 0 (an inelastic stop, so omega jumps and a
 // solver must restart); the leaflet then stays held only while the net force at rest presses it
 // against the stop, otherwise it is free at once (a grazing contact).

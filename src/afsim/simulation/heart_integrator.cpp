@@ -14,9 +14,7 @@ namespace afsim {
 HeartProblem::HeartProblem(const Parameters& p)
     : circulation(p),
       modes(LeafletStops::initial_modes(circulation)),
-      impact_tolerance_rad(p.solver.method == SolverMethod::cvodes
-                               ? 1e-12
-                               : p.solver.atol * p.solver.state_scale.angle_rad) {}
+      impact_tolerance_rad(p.solver.atol * p.solver.state_scale.angle_rad) {}
 
 void HeartProblem::events(double t_s, const double* y, double* g) {
   const Derived d = circulation.derived(t_s, y, drive);
