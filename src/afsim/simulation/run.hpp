@@ -6,11 +6,12 @@
 #include <cstdint>
 #include <functional>
 #include <stdexcept>
+#include <string>
 
 #include "afsim/analysis/beat_indexes.hpp"
 #include "afsim/analysis/running_stats.hpp"
 #include "afsim/model/parameters.hpp"
-#include "afsim/solver/heart_integrator.hpp"
+#include "afsim/simulation/heart_integrator.hpp"
 
 namespace afsim {
 
@@ -58,6 +59,7 @@ struct RunSummary {
   double collected_time_s = 0;
   double volume_initial_ml = 0, volume_final_ml = 0, volume_max_drift_ml = 0;
   SolverStatistics solver;
+  std::string solver_method;  ///< the method that integrated the run, as the stepper names it
   double wall_seconds = 0;
 };
 
