@@ -6,11 +6,12 @@ foreach(src IN LISTS AFSIM_BENCH_SOURCES)
   target_link_libraries(${name} PRIVATE afsim_core benchmark::benchmark)
 endforeach()
 
-# Whole-run benchmark (BENCHMARKS.md): its own program, with the RK4 speed baseline.
+# Whole-run benchmark (BENCHMARKS.md): its own program; every method, and the RK4 speed baseline
+# (rk4_method.hpp) through the library's OneStepStepper.
 # run_environment: the hardware, load, date and memory lines both whole-run programs print.
 add_library(afsim_bench_environment STATIC run_environment.cpp)
 target_link_libraries(afsim_bench_environment PRIVATE afsim_core)
-add_executable(afsim_bench afsim_bench.cpp rk4_baseline.cpp)
+add_executable(afsim_bench afsim_bench.cpp)
 target_link_libraries(afsim_bench PRIVATE afsim_core afsim_bench_environment CLI11::CLI11)
 
 # Soak test (BENCHMARKS.md "Soak"): one long run reported in blocks of beats.

@@ -1,50 +1,74 @@
-// afsim_bench: whole-run benchmark of the speed goal (see BENCHMARKS.md).
+// afsim_bench: whole-run benchmark of the speed goal, every integration method in one run
+// (see BENCHMARKS.md).
 //
 // For each heart rate (default 50, 75, 130 bpm) of the preset (default anselmino2015-af, AF):
-//   1. R timed runs of run_simulation at the preset's tolerances (transient + N beats):
-//      ms per simulated beat = wall_seconds / (transient + N), median of R (min, max shown);
-//      solver work per beat from RunSummary::solver, divided by the same beat count.
-//   2. one reference run with rtol and atol divided by --tighten (100), same seed; the
-//      accuracy check is max over the 29 indexes of |mean - mean_ref| / |mean_ref|, PASS if
-//      below --accuracy (0.1 %).
-//   3. the speed baseline: fixed-step classical RK4 of the same Circulation (rk4_baseline.hpp)
-//      on the first --rk4-beats collected beats (after the same transient), for each dt of
-//      --rk4-dt in turn until its means of SV, EF, P_lv, P_sas and V_lv are all within
-//      --accuracy of the reference's means over the same beats.
-// Then the hardware, command line, version, date, and the peak RSS of the process.
+//   1. one reference run: CVODES with the preset's rtol and atol divided by --tighten (100),
+//      same seed; its per-beat records are kept for the RK4 comparison (step 3);
+//   2. --reps rounds of timed runs of run_simulation (transient + N beats), one run of every
+//      method of --methods per round (interleaved, so that the machine's drift hits every method
+//      alike), each method at its --method-tol tolerances: ms per simulated beat =
+//      wall_seconds / (transient + N), median of the rounds; solver work per beat from
+//      RunSummary::solver, divided by the same beat count; accuracy = max over the 29 indexes of
+//      |mean - mean_ref| / |mean_ref|, PASS if below --accuracy (0.1 %); speed relative to the
+//      cvodes row of the same run;
+//   3. the speed baseline: fixed-step classical RK4 (rk4_method.hpp) through OneStepStepper,
+//      HeartIntegrator and run_simulation (RunOptions::stepper_factory), so that it measures the
+//      same 29 indexes with the same events, on the first --rk4-beats collected beats, for each
+//      dt of --rk4-dt in turn until its worst mean index is within --accuracy of the reference's
+//      means over the same beats.
+// Then a Markdown summary table (one row per HR and method) under the exact command line, the
+// hardware, version, date, load, and the peak RSS of the process.
 #include <sys/resource.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
-#include <ctime>
 #include <exception>
-#include <fstream>
 #include <iostream>
-#include <sstream>
+#include <memory>
+#include <optional>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "afsim/analysis/index_catalog.hpp"
 #include "afsim/io/config_loader.hpp"
 #include "afsim/simulation/run.hpp"
+#include "afsim/solver/one_step_stepper.hpp"
 #include "afsim/version.hpp"
-#include "rk4_baseline.hpp"
+#include "rk4_method.hpp"
 #include "run_environment.hpp"
 
 namespace {
 
 using namespace afsim::bench;  // NOLINT: the run_environment helpers
 
-using afsim::Index;
 using afsim::kIndexCount;
 using afsim::Parameters;
 using afsim::RunSummary;
+using afsim::SolverMethod;
+
+constexpr std::array<std::pair<const char*, SolverMethod>, 4> kMethods = {{
+    {"cvodes", SolverMethod::cvodes},
+    {"rodas4", SolverMethod::rodas4},
+    {"rodas5p", SolverMethod::rodas5p},
+    {"dopri5", SolverMethod::dopri5},
+}};
+
+std::optional<SolverMethod> method_from_name(const std::string& name) {
+  for (const auto& [n, m] : kMethods)
+    if (name == n) return m;
+  return std::nullopt;
+}
+
+/// One method of --methods with the tolerances it runs at (0: the preset's).
+struct MethodSetting {
+  std::string name;
+  SolverMethod method = SolverMethod::cvodes;
+  double rtol = 0, atol = 0;
+};
 
 struct Options {
   std::string preset = "anselmino2015-af";
@@ -54,6 +78,8 @@ struct Options {
   int reps = 3;
   double tighten = 100;
   double accuracy = 1e-3;
+  std::vector<std::string> methods = {"cvodes", "rodas4", "rodas5p", "dopri5"};
+  std::vector<std::string> method_tols;
   bool rk4 = true;
   std::int64_t rk4_beats = 100;
   std::vector<double> rk4_dts = {2e-5, 1e-5, 5e-6, 2.5e-6};
@@ -66,9 +92,16 @@ double peak_rss_mb() {
 }
 
 double median(std::vector<double> v) {
+  if (v.empty()) return NAN;
   std::sort(v.begin(), v.end());
   const std::size_t n = v.size();
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+std::string join(const std::vector<double>& v, const char* format) {
+  std::string s;
+  for (double x : v) s += (s.empty() ? "" : " ") + fmt(format, x);
+  return s;
 }
 
 Parameters load(const Options& o, double hr) {
@@ -80,60 +113,160 @@ Parameters load(const Options& o, double hr) {
   return afsim::load_parameters(req);
 }
 
-/// Means of the k first collected beats of a run, from its per-beat records: per-beat
-/// indexes over the beats where they are finite, temporal ones weighted by RR.
-struct PrefixMeans {
-  std::int64_t beats = 0;
-  double SV = 0, EF = 0, P_lv = 0, P_sas = 0, V_lv = 0;
-};
-
-struct HrResult {
-  double hr = 0;
-  std::int64_t simulated = 0;
-  std::vector<double> ms_per_beat;
-  RunSummary run, ref;
-  double ref_ms_per_beat = 0;
-  double max_rel = 0;
-  std::size_t worst = 0;
-  bool pass = false;
-  bool has_rk4 = false;
-  afsim::bench::Rk4Result rk4;  ///< the last dt tried (the first that passed, if any)
-  double rk4_ms_per_beat = 0;
-  bool rk4_pass = false;
-};
-
-PrefixMeans prefix_means(const std::vector<afsim::BeatRecord>& recs, std::int64_t k) {
-  auto at = [](const afsim::BeatRecord& r, Index i) {
-    return r.values[static_cast<std::size_t>(i)];
-  };
-  PrefixMeans m;
-  double T = 0;
-  std::int64_t nsv = 0;
-  for (std::size_t i = 0; i < recs.size() && static_cast<std::int64_t>(i) < k; ++i) {
-    const auto& r = recs[i];
-    ++m.beats;
-    T += r.rr_s;
-    m.P_lv += at(r, Index::P_lv) * r.rr_s;
-    m.P_sas += at(r, Index::P_sas) * r.rr_s;
-    m.V_lv += at(r, Index::V_lv) * r.rr_s;
-    if (std::isfinite(at(r, Index::SV)) && std::isfinite(at(r, Index::EF))) {
-      ++nsv;
-      m.SV += at(r, Index::SV);
-      m.EF += at(r, Index::EF);
-    }
+/// --methods and --method-tol into settings; the preset's tolerances fill the zeros.
+std::vector<MethodSetting> method_settings(const Options& o, const Parameters& p0) {
+  std::vector<MethodSetting> out;
+  for (const auto& name : o.methods) {
+    const auto m = method_from_name(name);
+    if (!m) throw std::invalid_argument("--methods: unknown method '" + name + "'");
+    MethodSetting s{name, *m, 0, 0};
+    // Rosenbrock methods: rtol = atol = 1e-4 unless --method-tol says otherwise.
+    if (*m == SolverMethod::rodas4 || *m == SolverMethod::rodas5p) s.rtol = s.atol = 1e-4;
+    out.push_back(s);
   }
-  m.P_lv /= T;
-  m.P_sas /= T;
-  m.V_lv /= T;
-  m.SV /= static_cast<double>(nsv);
-  m.EF /= static_cast<double>(nsv);
-  return m;
+  for (const auto& spec : o.method_tols) {
+    const auto eq = spec.find('=');
+    if (eq == std::string::npos)
+      throw std::invalid_argument("--method-tol: expected METHOD=RTOL[:ATOL], got '" + spec + "'");
+    const std::string name = spec.substr(0, eq);
+    const std::string tols = spec.substr(eq + 1);
+    const auto colon = tols.find(':');
+    double rtol = 0, atol = 0;
+    try {
+      rtol = std::stod(tols.substr(0, colon));
+      atol = colon == std::string::npos ? rtol : std::stod(tols.substr(colon + 1));
+    } catch (const std::exception&) {
+      throw std::invalid_argument("--method-tol: cannot read the tolerances of '" + spec + "'");
+    }
+    if (!(rtol > 0) || !(atol > 0))
+      throw std::invalid_argument("--method-tol: tolerances must be positive in '" + spec + "'");
+    bool found = false;
+    for (auto& s : out) {
+      if (s.name != name) continue;
+      s.rtol = rtol;
+      s.atol = atol;
+      found = true;
+    }
+    if (!found) throw std::invalid_argument("--method-tol: '" + name + "' is not one of --methods");
+  }
+  for (auto& s : out) {
+    if (s.rtol == 0) s.rtol = p0.solver.rtol;
+    if (s.atol == 0) s.atol = p0.solver.atol;
+  }
+  return out;
+}
+
+Parameters with_method(Parameters p, const MethodSetting& m) {
+  p.solver.method = m.method;
+  p.solver.rtol = m.rtol;
+  p.solver.atol = m.atol;
+  return p;
 }
 
 double rel(double a, double ref) { return std::fabs(a - ref) / std::fabs(ref); }
 
-void print_header(const Options& o, const Parameters& p0, int argc, char** argv) {
-  std::cout << "afsim_bench: whole-run benchmark (BENCHMARKS.md)\n"
+/// Worst relative error of the 29 means against the reference's (a non-finite error is the
+/// worst of all).
+struct Accuracy {
+  double max_rel = 0;
+  std::size_t worst = 0;
+  bool pass = false;
+};
+
+Accuracy accuracy(const std::array<double, kIndexCount>& means,
+                  const std::array<double, kIndexCount>& ref, double tolerance) {
+  Accuracy a;
+  for (std::size_t i = 0; i < kIndexCount; ++i) {
+    const double e = rel(means[i], ref[i]);
+    if (!std::isfinite(e)) {
+      a.max_rel = e;
+      a.worst = i;
+      return a;
+    }
+    if (e > a.max_rel) {
+      a.max_rel = e;
+      a.worst = i;
+    }
+  }
+  a.pass = a.max_rel < tolerance;
+  return a;
+}
+
+std::array<double, kIndexCount> means_of(const RunSummary& s) {
+  std::array<double, kIndexCount> m{};
+  for (std::size_t i = 0; i < kIndexCount; ++i) m[i] = s.indexes[i].mean;
+  return m;
+}
+
+/// Means of the 29 indexes over the k first collected beats, as run_simulation forms them:
+/// per-beat indexes over the beats where they are finite, temporal ones weighted by RR.
+std::array<double, kIndexCount> prefix_means(const std::vector<afsim::BeatRecord>& recs,
+                                             std::int64_t k) {
+  std::array<double, kIndexCount> sum{}, weight{};
+  for (std::size_t b = 0; b < recs.size() && static_cast<std::int64_t>(b) < k; ++b) {
+    const auto& r = recs[b];
+    for (std::size_t i = 0; i < kIndexCount; ++i) {
+      if (afsim::index_catalog()[i].kind == afsim::IndexKind::temporal) {
+        sum[i] += r.values[i] * r.rr_s;
+        weight[i] += r.rr_s;
+      } else if (std::isfinite(r.values[i])) {
+        sum[i] += r.values[i];
+        weight[i] += 1;
+      }
+    }
+  }
+  std::array<double, kIndexCount> m{};
+  for (std::size_t i = 0; i < kIndexCount; ++i) m[i] = sum[i] / weight[i];
+  return m;
+}
+
+std::string index_key(std::size_t i) { return std::string(afsim::index_catalog()[i].key); }
+
+/// One row of the comparison: a method at its tolerances (or RK4 at one dt) at one HR.
+struct MethodResult {
+  std::string label;  ///< "cvodes", …, "rk4"
+  std::string tolerances;
+  std::int64_t simulated = 0;  ///< denominator of every per-beat figure
+  std::int64_t collected = 0;
+  std::vector<double> ms_per_beat;
+  RunSummary run;  ///< the first timed run (the counters do not depend on the repetition)
+  Accuracy acc;
+  std::string error;  ///< non-empty: the method failed (what it said)
+  double ms() const { return median(ms_per_beat); }
+  bool ok() const { return error.empty(); }
+};
+
+struct HrResult {
+  double hr = 0;
+  RunSummary ref;
+  double ref_ms_per_beat = 0;
+  std::vector<MethodResult> methods;
+  std::optional<MethodResult> rk4;  ///< the last dt tried (the first that passed, if any)
+  double cvodes_ms() const {
+    for (const auto& m : methods)
+      if (m.label == "cvodes" && m.ok()) return m.ms();
+    return NAN;
+  }
+};
+
+std::string rk4_tolerances(double dt) { return "dt " + fmt("%g", dt) + " s"; }
+
+std::unique_ptr<afsim::Stepper> make_rk4_stepper(const Parameters& p, double dt_s,
+                                                 afsim::HeartProblem& problem,
+                                                 const afsim::State& y0) {
+  using Rk4Stepper =
+      afsim::OneStepStepper<ClassicalRk4Method<afsim::kStateCount>, afsim::HeartProblem,
+                            afsim::kStateCount, afsim::HeartProblem::kEventCount,
+                            afsim::BeatRecorder::kIntegrandCount>;
+  afsim::StepperSettings s = afsim::stepper_settings(p);
+  s.max_step_s = dt_s;  // the fixed step of ClassicalRk4Method
+  return std::make_unique<Rk4Stepper>(problem, s, 0.0, y0.data(),
+                                      "classical RK4, fixed step " + fmt("%g", dt_s) + " s");
+}
+
+void print_header(const Options& o, const Parameters& p0, const std::vector<MethodSetting>& ms,
+                  int argc, char** argv) {
+  std::cout << "afsim_bench: whole-run benchmark, every method in one run (BENCHMARKS.md)\n"
             << "  version   afsim " << afsim::kVersion << "\n"
             << "  date      " << utc_now() << "\n"
             << "  command   " << command_line(argc, argv) << "\n"
@@ -142,29 +275,50 @@ void print_header(const Options& o, const Parameters& p0, int argc, char** argv)
             << "  preset    " << o.preset << ", rhythm " << afsim::to_string(p0.rhythm.kind)
             << ", seed " << p0.simulation.seed << ", " << p0.simulation.transient_beats
             << " transient + " << p0.simulation.beats << " collected beats, " << o.reps
-            << " repetition(s), single thread\n"
-            << "  solver    CVODES BDF, " << afsim::to_string(p0.solver.jacobian)
-            << " Jacobian, rtol " << fmt("%g", p0.solver.rtol) << ", atol "
-            << fmt("%g", p0.solver.atol) << "; reference: rtol "
-            << fmt("%g", p0.solver.rtol / o.tighten) << ", atol "
-            << fmt("%g", p0.solver.atol / o.tighten) << " (" << fmt("%g", o.tighten)
-            << "x tighter), same seed\n";
+            << " round(s) of every method, single thread\n";
+  for (const auto& m : ms)
+    std::cout << "  method    " << m.name << ": rtol " << fmt("%g", m.rtol) << ", atol "
+              << fmt("%g", m.atol) << "\n";
+  std::cout << "  reference cvodes: rtol " << fmt("%g", p0.solver.rtol / o.tighten) << ", atol "
+            << fmt("%g", p0.solver.atol / o.tighten) << " (the preset's, " << fmt("%g", o.tighten)
+            << "x tighter), same seed, one per HR\n";
   for (const auto& s : o.sets) std::cout << "  --set     " << s << "\n";
-  std::cout << "  ms/beat = wall of run_simulation / (transient + collected beats); work "
-               "counters per the same beat count\n\n";
+  std::cout << "  atol is x solver.state_scale; ms/beat = wall of run_simulation / (transient + "
+               "collected beats); work counters per the same beat count\n\n";
 }
 
-void run_hr(const Options& o, HrResult& r) {
-  const Parameters p = load(o, r.hr);
-  r.simulated = p.simulation.transient_beats + p.simulation.beats;
-  const double nb = static_cast<double>(r.simulated);
-  for (int i = 0; i < o.reps; ++i) {
-    RunSummary s = afsim::run_simulation(p);
-    r.ms_per_beat.push_back(1e3 * s.wall_seconds / nb);
-    if (i == 0) r.run = s;
+void print_method_row(const MethodResult& m, double cvodes_ms) {
+  if (!m.ok()) {
+    std::printf("  %-8s %-24s FAILED: %s\n", m.label.c_str(), m.tolerances.c_str(),
+                m.error.c_str());
+    return;
   }
+  const double nb = static_cast<double>(m.simulated);
+  const auto& s = m.run.solver;
+  auto per = [nb](std::int64_t v) { return static_cast<double>(v) / nb; };
+  std::printf(
+      "  %-8s %-24s %8.3f %6.2f %8.1f %7.2f %8.1f %6.1f %6.2f %7.1f %6.1f %6.1f %9.4f %-9s %s  "
+      "[%s]\n",
+      m.label.c_str(), m.tolerances.c_str(), m.ms(), m.ms() / cvodes_ms, per(s.steps),
+      per(s.error_test_failures), per(s.rhs_evaluations), per(s.jacobian_evaluations),
+      per(s.nonlinear_convergence_failures), per(s.root_function_evaluations), per(s.events),
+      per(s.reinitialisations), 100 * m.acc.max_rel, index_key(m.acc.worst).c_str(),
+      m.acc.pass ? "PASS" : "FAIL", join(m.ms_per_beat, "%.3f").c_str());
+}
 
+void print_row_legend() {
+  std::printf("  %-8s %-24s %8s %6s %8s %7s %8s %6s %6s %7s %6s %6s %9s %-9s %s  %s\n", "method",
+              "tolerances", "ms/beat", "/cv", "steps", "rej", "rhs", "jac", "ncf", "g", "events",
+              "reinit", "max_err%", "(index)", "acc", "[ms/beat of each run]");
+}
+
+void run_hr(const Options& o, const std::vector<MethodSetting>& settings, HrResult& r) {
+  const Parameters p = load(o, r.hr);
+  const std::int64_t simulated = p.simulation.transient_beats + p.simulation.beats;
+
+  // The reference: CVODES, preset tolerances / tighten, whatever solver.method says.
   Parameters pref = p;
+  pref.solver.method = SolverMethod::cvodes;
   pref.solver.rtol /= o.tighten;
   pref.solver.atol /= o.tighten;
   std::vector<afsim::BeatRecord> recs;
@@ -172,110 +326,127 @@ void run_hr(const Options& o, HrResult& r) {
   afsim::RunOptions ropt;
   ropt.on_beat = [&recs](const afsim::BeatRecord& b) { recs.push_back(b); };
   r.ref = afsim::run_simulation(pref, ropt);
-  r.ref_ms_per_beat = 1e3 * r.ref.wall_seconds / nb;
+  r.ref_ms_per_beat = 1e3 * r.ref.wall_seconds / static_cast<double>(simulated);
+  const auto ref_means = means_of(r.ref);
 
-  r.max_rel = 0;
-  r.pass = true;
-  for (std::size_t i = 0; i < kIndexCount; ++i) {
-    const double e = rel(r.run.indexes[i].mean, r.ref.indexes[i].mean);
-    if (!std::isfinite(e)) {
-      r.pass = false;
-      r.worst = i;
-      r.max_rel = e;
-      break;
-    }
-    if (e > r.max_rel) {
-      r.max_rel = e;
-      r.worst = i;
+  for (const auto& m : settings) {
+    MethodResult res;
+    res.label = m.name;
+    res.tolerances = "rtol " + fmt("%g", m.rtol) + ", atol " + fmt("%g", m.atol);
+    res.simulated = simulated;
+    res.collected = p.simulation.beats;
+    r.methods.push_back(res);
+  }
+  for (int rep = 0; rep < o.reps; ++rep) {
+    for (std::size_t k = 0; k < settings.size(); ++k) {
+      MethodResult& res = r.methods[k];
+      if (!res.ok()) continue;
+      try {
+        const RunSummary s = afsim::run_simulation(with_method(p, settings[k]));
+        res.ms_per_beat.push_back(1e3 * s.wall_seconds / static_cast<double>(simulated));
+        if (rep == 0) {
+          res.run = s;
+          res.acc = accuracy(means_of(s), ref_means, o.accuracy);
+        }
+      } catch (const std::exception& e) {
+        res.error = e.what();
+      }
     }
   }
-  r.pass = r.pass && r.max_rel < o.accuracy;
 
-  std::printf(
-      "HR %g bpm: CVODES ms/beat %.3f (median of %d: %s), reference ms/beat %.3f\n", r.hr,
-      median(r.ms_per_beat), o.reps,
-      [&] {
-        std::string s;
-        for (double v : r.ms_per_beat) s += (s.empty() ? "" : " ") + fmt("%.3f", v);
-        return s;
-      }()
-          .c_str(),
-      r.ref_ms_per_beat);
-  std::printf("  accuracy: max |mean - ref| / |ref| over %zu indexes = %.3g %% (%s) -> %s\n",
-              kIndexCount, 100 * r.max_rel,
-              std::string(afsim::index_catalog()[r.worst].key).c_str(), r.pass ? "PASS" : "FAIL");
+  std::printf("HR %g bpm: reference (cvodes, %gx tighter) ms/beat %.3f, %.1f steps/beat\n", r.hr,
+              o.tighten, r.ref_ms_per_beat,
+              static_cast<double>(r.ref.solver.steps) / static_cast<double>(simulated));
+  print_row_legend();
+  for (const auto& m : r.methods) print_method_row(m, r.cvodes_ms());
   std::fflush(stdout);
 
   if (!o.rk4) return;
   const std::int64_t k = std::min(o.rk4_beats, p.simulation.beats);
-  const PrefixMeans ref = prefix_means(recs, k);
+  const auto ref_k = prefix_means(recs, k);
   std::printf(
-      "  RK4 baseline, first %lld collected beats (ref SV %.4f ml, EF %.4f %%, P_lv %.4f, "
-      "P_sas %.4f mmHg, V_lv %.4f ml):\n",
-      static_cast<long long>(k), ref.SV, ref.EF, ref.P_lv, ref.P_sas, ref.V_lv);
-  std::printf("    %-9s %9s %11s  %9s %9s %9s %9s %9s  %s\n", "dt [s]", "ms/beat", "steps/beat",
-              "SV", "EF", "P_lv", "P_sas", "V_lv", "(relative error vs reference)");
+      "  RK4 baseline (rk4_method.hpp through OneStepStepper), first %lld collected beats, "
+      "against the reference over the same beats:\n",
+      static_cast<long long>(k));
+  Parameters p4 = p;
+  p4.simulation.beats = k;
   for (double dt : o.rk4_dts) {
-    const auto b = afsim::bench::run_rk4_baseline(p, k, dt);
-    const double nbk = static_cast<double>(p.simulation.transient_beats + k);
-    const std::array<double, 5> e = {
-        rel(b.mean_SV_ml, ref.SV), rel(b.mean_EF_pct, ref.EF), rel(b.mean_P_lv_mmHg, ref.P_lv),
-        rel(b.mean_P_sas_mmHg, ref.P_sas), rel(b.mean_V_lv_ml, ref.V_lv)};
-    const double emax = *std::max_element(e.begin(), e.end());
-    const bool ok = std::isfinite(emax) && emax < o.accuracy && b.collected_beats == ref.beats;
-    std::printf("    %-9.3g %9.3f %11.0f  %8.4f%% %8.4f%% %8.4f%% %8.4f%% %8.4f%%  %s\n", dt,
-                1e3 * b.wall_seconds / nbk, static_cast<double>(b.steps) / nbk, 100 * e[0],
-                100 * e[1], 100 * e[2], 100 * e[3], 100 * e[4], ok ? "PASS" : "fail");
+    // A fixed step needs RR / dt steps per beat (one more per restart at an event).
+    p4.solver.max_steps_per_beat =
+        std::max(p.solver.max_steps_per_beat, static_cast<std::int64_t>(std::ceil(10.0 / dt)));
+    MethodResult res;
+    res.label = "rk4";
+    res.tolerances = rk4_tolerances(dt);
+    res.simulated = p4.simulation.transient_beats + k;
+    res.collected = k;
+    afsim::RunOptions opt;
+    opt.stepper_factory = [&p4, dt](afsim::HeartProblem& problem, const afsim::State& y0) {
+      return make_rk4_stepper(p4, dt, problem, y0);
+    };
+    try {
+      res.run = afsim::run_simulation(p4, opt);
+      res.ms_per_beat.push_back(1e3 * res.run.wall_seconds / static_cast<double>(res.simulated));
+      res.acc = accuracy(means_of(res.run), ref_k, o.accuracy);
+    } catch (const std::exception& e) {
+      res.error = e.what();
+    }
+    print_method_row(res, r.cvodes_ms());
     std::fflush(stdout);
-    r.has_rk4 = true;
-    r.rk4 = b;
-    r.rk4_ms_per_beat = 1e3 * b.wall_seconds / nbk;
-    r.rk4_pass = ok;
-    if (ok) {
+    r.rk4 = res;
+    if (res.ok() && res.acc.pass) {
       if (dt == o.rk4_dts.front())
         std::printf(
             "    (the first dt tried passed: a coarser step may pass too, e.g. --rk4-dt "
-            "1e-4,5e-5,2e-5)\n");
+            "2e-4,1e-4,5e-5)\n");
       break;
     }
   }
 }
 
-void print_summary(const std::vector<HrResult>& rs) {
+void print_markdown_row(double hr, const MethodResult& m, double cvodes_ms, std::int64_t beats) {
+  if (!m.ok()) {
+    std::printf("| %g | %s | %s | failed: %s | | | | | | | |\n", hr, m.label.c_str(),
+                m.tolerances.c_str(), m.error.c_str());
+    return;
+  }
+  const double nb = static_cast<double>(m.simulated);
+  const auto& s = m.run.solver;
+  auto per = [nb](std::int64_t v) { return static_cast<double>(v) / nb; };
+  const std::string label =
+      m.collected == beats ? m.label : m.label + " (" + std::to_string(m.collected) + " beats)";
   std::printf(
-      "\nSummary (per simulated beat; goal: <= 0.4 ms/beat at 75 bpm, indexes within 0.1 %%)\n"
-      "  steps; rhs = RHS evaluations; jac = Jacobian evaluations; etf = error-test failures;\n"
-      "  ncf = nonlinear convergence failures; g = root-function evaluations; events = root\n"
-      "  returns; reinit = CVODE re-initialisations; max_err = accuracy check (worst of 29);\n"
-      "  RK4 dt / ms/b = the RK4 step that passed and its ms/beat; RK4/CV = RK4 ms/b / ms/beat\n");
-  std::printf("%5s %8s %7s %7s %6s %6s %6s %7s %6s %6s %8s %4s | %7s %8s %6s\n", "HR", "ms/beat",
-              "steps", "rhs", "jac", "etf", "ncf", "g", "events", "reinit", "max_err%", "acc",
-              "RK4 dt", "RK4 ms/b", "RK4/CV");
-  double ms_sum = 0;
+      "| %g | %s | %s | %s | **%.3f** | %.2f | %.1f | %.2f | %.1f | %.1f | %.4f %% (%s) %s |\n", hr,
+      label.c_str(), m.tolerances.c_str(), join(m.ms_per_beat, "%.3f").c_str(), m.ms(),
+      m.ms() / cvodes_ms, per(s.steps), per(s.error_test_failures), per(s.rhs_evaluations),
+      per(s.jacobian_evaluations), 100 * m.acc.max_rel, index_key(m.acc.worst).c_str(),
+      m.acc.pass ? "PASS" : "FAIL");
+}
+
+void print_summary(const Options& o, const std::vector<HrResult>& rs, int argc, char** argv) {
+  std::printf(
+      "\nSummary (Markdown; per simulated beat; goal: <= 0.4 ms/beat at 75 bpm, indexes within "
+      "%g %%; vs cvodes = ms/beat / the cvodes row of the same HR in this run)\n\n",
+      100 * o.accuracy);
+  std::printf("`%s`\n\n", command_line(argc, argv).c_str());
+  std::printf(
+      "| HR [bpm] | method | tolerances | ms/beat (each round) | median ms/beat | vs cvodes | "
+      "steps/beat | rejected/beat | RHS/beat | Jac/beat | max index error vs ref |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const auto& r : rs) {
-    const double nb = static_cast<double>(r.simulated);
-    const auto& s = r.run.solver;
-    auto per = [nb](std::int64_t v) { return static_cast<double>(v) / nb; };
-    const double ms = median(r.ms_per_beat);
-    ms_sum += ms;
-    std::printf("%5g %8.3f %7.1f %7.1f %6.1f %6.2f %6.2f %7.1f %6.1f %6.1f %8.4f %4s |", r.hr, ms,
-                per(s.steps), per(s.rhs_evaluations), per(s.jacobian_evaluations),
-                per(s.error_test_failures), per(s.nonlinear_convergence_failures),
-                per(s.root_function_evaluations), per(s.events), per(s.reinitialisations),
-                100 * r.max_rel, r.pass ? "PASS" : "FAIL");
-    if (r.has_rk4)
-      std::printf(" %7.3g %8.3f %6.2f%s\n", r.rk4.dt_s, r.rk4_ms_per_beat, r.rk4_ms_per_beat / ms,
-                  r.rk4_pass ? "" : " (no dt passed)");
-    else
-      std::printf(" %7s %8s %6s\n", "-", "-", "-");
+    for (const auto& m : r.methods) print_markdown_row(r.hr, m, r.cvodes_ms(), o.beats);
+    if (r.rk4) print_markdown_row(r.hr, *r.rk4, r.cvodes_ms(), o.beats);
   }
-  if (!rs.empty()) {
-    const double mean_ms = ms_sum / static_cast<double>(rs.size());
-    std::printf(
-        "Extrapolated default study (5 HRs x 5050 beats, 2 threads) at the mean %.3f ms/beat of "
-        "these HRs: %.1f s (goal <= 5 s)\n",
-        mean_ms, mean_ms * 5 * 5050 / 2 / 1e3);
+  if (rs.empty()) return;
+  std::printf(
+      "\nExtrapolated default study (5 HRs x 5050 beats, 2 threads) at the mean ms/beat of these "
+      "HRs (goal <= 5 s):");
+  for (std::size_t k = 0; k < rs.front().methods.size(); ++k) {
+    double sum = 0;
+    for (const auto& r : rs) sum += r.methods[k].ok() ? r.methods[k].ms() : NAN;
+    const double mean_ms = sum / static_cast<double>(rs.size());
+    std::printf(" %s %.1f s;", rs.front().methods[k].label.c_str(), mean_ms * 5 * 5050 / 2 / 1e3);
   }
+  std::printf("\n");
 }
 
 }  // namespace
@@ -283,8 +454,8 @@ void print_summary(const std::vector<HrResult>& rs) {
 int main(int argc, char** argv) {
   Options o;
   CLI::App app{
-      "afsim_bench: whole-run benchmark of afsim (ms/beat, solver work, accuracy, RK4 "
-      "baseline); see BENCHMARKS.md"};
+      "afsim_bench: whole-run benchmark of afsim, every integration method in one run (ms/beat, "
+      "solver work, accuracy against one CVODES reference, RK4 baseline); see BENCHMARKS.md"};
   app.add_option("--preset", o.preset, "Preset")->capture_default_str();
   app.add_option("--set", o.sets, "Parameter override KEY=VALUE (repeatable), as afsim --set");
   app.add_option("--hr", o.hrs, "Heart rates [bpm], comma-separated")
@@ -293,9 +464,17 @@ int main(int argc, char** argv) {
   app.add_option("--beats", o.beats, "Collected beats per run (after the preset transient)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  app.add_option("--reps", o.reps, "Timed repetitions per HR (median reported)")
+  app.add_option("--reps", o.reps, "Timed rounds of every method per HR (median reported)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  app.add_option("--methods", o.methods, "Methods to compare, comma-separated")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"cvodes", "rodas4", "rodas5p", "dopri5"}))
+      ->capture_default_str();
+  app.add_option("--method-tol", o.method_tols,
+                 "METHOD=RTOL[:ATOL] (repeatable; ATOL defaults to RTOL; atol is x "
+                 "solver.state_scale). Defaults: rodas4, rodas5p 1e-4; cvodes, dopri5 the "
+                 "preset's");
   app.add_option("--tighten", o.tighten, "Reference run: rtol and atol divided by this")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
@@ -313,15 +492,16 @@ int main(int argc, char** argv) {
 
   try {
     const Parameters p0 = load(o, o.hrs.empty() ? 75.0 : o.hrs.front());
-    print_header(o, p0, argc, argv);
+    const std::vector<MethodSetting> settings = method_settings(o, p0);
+    print_header(o, p0, settings, argc, argv);
     std::vector<HrResult> results;
     for (double hr : o.hrs) {
       HrResult r;
       r.hr = hr;
-      run_hr(o, r);
+      run_hr(o, settings, r);
       results.push_back(std::move(r));
     }
-    print_summary(results);
+    print_summary(o, results, argc, argv);
     std::printf("Load average at end: %s\n", load_average().c_str());
     std::printf("Peak memory (max RSS of this process, getrusage): %.1f MB (goal <= 64 MB)\n",
                 peak_rss_mb());

@@ -26,7 +26,6 @@ void HeartProblem::integrands(double t_s, const double* y, double* q) {
   BeatRecorder::integrands(y, circulation.derived(t_s, y, drive), q);
 }
 
-namespace {
 StepperSettings stepper_settings(const Parameters& p) {
   StepperSettings s;
   s.rtol = p.solver.rtol;
@@ -38,6 +37,7 @@ StepperSettings stepper_settings(const Parameters& p) {
   return s;
 }
 
+namespace {
 template <class Method>
 using HeartOneStepStepper =
     OneStepStepper<Method, HeartProblem, kStateCount, HeartProblem::kEventCount,
@@ -62,12 +62,15 @@ std::unique_ptr<Stepper> make_stepper(const Parameters& p, HeartProblem& problem
 }
 }  // namespace
 
-HeartIntegrator::HeartIntegrator(const Parameters& p)
+HeartIntegrator::HeartIntegrator(const Parameters& p) : HeartIntegrator(p, StepperFactory{}) {}
+
+HeartIntegrator::HeartIntegrator(const Parameters& p, const StepperFactory& factory)
     : params_(p),
       problem_(p),
       recorder_(p.simulation.closure, p.simulation.end_diastole),
       y_(problem_.circulation.initial_state()) {
-  stepper_ = make_stepper(p, problem_, y_);
+  stepper_ = factory ? factory(problem_, y_) : make_stepper(p, problem_, y_);
+  if (!stepper_) throw SolverError("HeartIntegrator: the stepper factory made no stepper");
 }
 
 HeartIntegrator::~HeartIntegrator() = default;

@@ -12,6 +12,7 @@
 // was shorter than its own contraction and relaxation, in which case the stepper restarts too.
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -63,9 +64,21 @@ class HeartProblem final : public StepperProblem {
   double impact_tolerance_rad = 0;  ///< see LeafletStops
 };
 
+/// The tolerances and limits of p.solver as every stepper takes them: rtol, atol times each
+/// state's typical magnitude (solver.state_scale), max_step_s, the Jacobian choice.
+StepperSettings stepper_settings(const Parameters& p);
+
+/// Makes the stepper of a HeartIntegrator over its problem, starting at (t = 0, y0). It lets a
+/// caller (a benchmark, a test) integrate with a method that has no solver.method key.
+using StepperFactory =
+    std::function<std::unique_ptr<Stepper>(HeartProblem& problem, const State& y0)>;
+
 class HeartIntegrator {
  public:
+  /// The stepper of solver.method.
   explicit HeartIntegrator(const Parameters& p);
+  /// The stepper `factory` makes (an empty factory: the stepper of solver.method).
+  HeartIntegrator(const Parameters& p, const StepperFactory& factory);
   ~HeartIntegrator();
   HeartIntegrator(const HeartIntegrator&) = delete;
   HeartIntegrator& operator=(const HeartIntegrator&) = delete;

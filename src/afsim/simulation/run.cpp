@@ -27,7 +27,7 @@ double relative_change(const State& a, const State& b, const StateScales& scales
 RunSummary run_simulation(const Parameters& p, const RunOptions& opt) {
   const auto wall0 = std::chrono::steady_clock::now();
   BeatSchedule schedule(p, make_rr_generator(p.rhythm, p.simulation.seed, opt.stream_id));
-  HeartIntegrator integ(p);
+  HeartIntegrator integ(p, opt.stepper_factory);
 
   RunSummary out;
   out.transient_beats = p.simulation.transient_beats;

@@ -41,6 +41,8 @@ struct RunOptions {
   /// beats simulated so far and the total blood volume [ml] at the onset of the next beat.
   std::function<void(std::int64_t simulated, double volume_ml)> on_simulated_beat;
   const std::atomic<bool>* cancel = nullptr;
+  /// Makes the run's stepper (HeartIntegrator); empty: the stepper of solver.method.
+  StepperFactory stepper_factory;
 };
 
 struct IndexStatistic {
