@@ -232,6 +232,9 @@ struct MethodResult {
   RunSummary run;  ///< the first timed run (the counters do not depend on the repetition)
   Accuracy acc;
   std::string error;  ///< non-empty: the method failed (what it said)
+  /// ms/beat relative to cvodes: the median over the rounds of this method's run divided by
+  /// the cvodes run of the same round (RK4, outside the rounds: by the cvodes median).
+  double vs_cvodes = NAN;
   double ms() const { return median(ms_per_beat); }
   bool ok() const { return error.empty(); }
 };
@@ -242,12 +245,26 @@ struct HrResult {
   double ref_ms_per_beat = 0;
   std::vector<MethodResult> methods;
   std::optional<MethodResult> rk4;  ///< the last dt tried (the first that passed, if any)
-  double cvodes_ms() const {
+  const MethodResult* cvodes() const {
     for (const auto& m : methods)
-      if (m.label == "cvodes" && m.ok()) return m.ms();
-    return NAN;
+      if (m.label == "cvodes" && m.ok()) return &m;
+    return nullptr;
   }
+  double cvodes_ms() const { return cvodes() ? cvodes()->ms() : NAN; }
 };
+
+/// Fills vs_cvodes of every method from the rounds of the same HR (paired by round, so that a
+/// drift of the machine between rounds cancels).
+void pair_with_cvodes(HrResult& r) {
+  const MethodResult* cv = r.cvodes();
+  for (auto& m : r.methods) {
+    if (!cv || !m.ok() || m.ms_per_beat.size() != cv->ms_per_beat.size()) continue;
+    std::vector<double> ratios;
+    for (std::size_t k = 0; k < m.ms_per_beat.size(); ++k)
+      ratios.push_back(m.ms_per_beat[k] / cv->ms_per_beat[k]);
+    m.vs_cvodes = median(ratios);
+  }
+}
 
 std::string rk4_tolerances(double dt) { return "dt " + fmt("%g", dt) + " s"; }
 
@@ -287,7 +304,7 @@ void print_header(const Options& o, const Parameters& p0, const std::vector<Meth
                "collected beats); work counters per the same beat count\n\n";
 }
 
-void print_method_row(const MethodResult& m, double cvodes_ms) {
+void print_method_row(const MethodResult& m) {
   if (!m.ok()) {
     std::printf("  %-8s %-24s FAILED: %s\n", m.label.c_str(), m.tolerances.c_str(),
                 m.error.c_str());
@@ -299,7 +316,7 @@ void print_method_row(const MethodResult& m, double cvodes_ms) {
   std::printf(
       "  %-8s %-24s %8.3f %6.2f %8.1f %7.2f %8.1f %6.1f %6.2f %7.1f %6.1f %6.1f %9.4f %-9s %s  "
       "[%s]\n",
-      m.label.c_str(), m.tolerances.c_str(), m.ms(), m.ms() / cvodes_ms, per(s.steps),
+      m.label.c_str(), m.tolerances.c_str(), m.ms(), m.vs_cvodes, per(s.steps),
       per(s.error_test_failures), per(s.rhs_evaluations), per(s.jacobian_evaluations),
       per(s.nonlinear_convergence_failures), per(s.root_function_evaluations), per(s.events),
       per(s.reinitialisations), 100 * m.acc.max_rel, index_key(m.acc.worst).c_str(),
@@ -354,11 +371,12 @@ void run_hr(const Options& o, const std::vector<MethodSetting>& settings, HrResu
     }
   }
 
+  pair_with_cvodes(r);
   std::printf("HR %g bpm: reference (cvodes, %gx tighter) ms/beat %.3f, %.1f steps/beat\n", r.hr,
               o.tighten, r.ref_ms_per_beat,
               static_cast<double>(r.ref.solver.steps) / static_cast<double>(simulated));
   print_row_legend();
-  for (const auto& m : r.methods) print_method_row(m, r.cvodes_ms());
+  for (const auto& m : r.methods) print_method_row(m);
   std::fflush(stdout);
 
   if (!o.rk4) return;
@@ -387,10 +405,11 @@ void run_hr(const Options& o, const std::vector<MethodSetting>& settings, HrResu
       res.run = afsim::run_simulation(p4, opt);
       res.ms_per_beat.push_back(1e3 * res.run.wall_seconds / static_cast<double>(res.simulated));
       res.acc = accuracy(means_of(res.run), ref_k, o.accuracy);
+      res.vs_cvodes = res.ms() / r.cvodes_ms();
     } catch (const std::exception& e) {
       res.error = e.what();
     }
-    print_method_row(res, r.cvodes_ms());
+    print_method_row(res);
     std::fflush(stdout);
     r.rk4 = res;
     if (res.ok() && res.acc.pass) {
@@ -403,7 +422,7 @@ void run_hr(const Options& o, const std::vector<MethodSetting>& settings, HrResu
   }
 }
 
-void print_markdown_row(double hr, const MethodResult& m, double cvodes_ms, std::int64_t beats) {
+void print_markdown_row(double hr, const MethodResult& m, std::int64_t beats) {
   if (!m.ok()) {
     std::printf("| %g | %s | %s | failed: %s | | | | | | | |\n", hr, m.label.c_str(),
                 m.tolerances.c_str(), m.error.c_str());
@@ -416,16 +435,16 @@ void print_markdown_row(double hr, const MethodResult& m, double cvodes_ms, std:
       m.collected == beats ? m.label : m.label + " (" + std::to_string(m.collected) + " beats)";
   std::printf(
       "| %g | %s | %s | %s | **%.3f** | %.2f | %.1f | %.2f | %.1f | %.1f | %.4f %% (%s) %s |\n", hr,
-      label.c_str(), m.tolerances.c_str(), join(m.ms_per_beat, "%.3f").c_str(), m.ms(),
-      m.ms() / cvodes_ms, per(s.steps), per(s.error_test_failures), per(s.rhs_evaluations),
-      per(s.jacobian_evaluations), 100 * m.acc.max_rel, index_key(m.acc.worst).c_str(),
-      m.acc.pass ? "PASS" : "FAIL");
+      label.c_str(), m.tolerances.c_str(), join(m.ms_per_beat, "%.3f").c_str(), m.ms(), m.vs_cvodes,
+      per(s.steps), per(s.error_test_failures), per(s.rhs_evaluations), per(s.jacobian_evaluations),
+      100 * m.acc.max_rel, index_key(m.acc.worst).c_str(), m.acc.pass ? "PASS" : "FAIL");
 }
 
 void print_summary(const Options& o, const std::vector<HrResult>& rs, int argc, char** argv) {
   std::printf(
       "\nSummary (Markdown; per simulated beat; goal: <= 0.4 ms/beat at 75 bpm, indexes within "
-      "%g %%; vs cvodes = ms/beat / the cvodes row of the same HR in this run)\n\n",
+      "%g %%; vs cvodes = median over the rounds of ms/beat / the cvodes run of the same round; "
+      "rk4: / the cvodes median)\n\n",
       100 * o.accuracy);
   std::printf("`%s`\n\n", command_line(argc, argv).c_str());
   std::printf(
@@ -433,8 +452,8 @@ void print_summary(const Options& o, const std::vector<HrResult>& rs, int argc, 
       "steps/beat | rejected/beat | RHS/beat | Jac/beat | max index error vs ref |\n"
       "|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const auto& r : rs) {
-    for (const auto& m : r.methods) print_markdown_row(r.hr, m, r.cvodes_ms(), o.beats);
-    if (r.rk4) print_markdown_row(r.hr, *r.rk4, r.cvodes_ms(), o.beats);
+    for (const auto& m : r.methods) print_markdown_row(r.hr, m, o.beats);
+    if (r.rk4) print_markdown_row(r.hr, *r.rk4, o.beats);
   }
   if (rs.empty()) return;
   std::printf(
