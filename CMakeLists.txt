@@ -41,6 +41,8 @@ find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
+# libcrypto: SHA-256 of recorded RR files (provenance in summary.json).
+find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)
 
 set(AFSIM_TOML tomlplusplus::tomlplusplus)
 if(AFSIM_FUZZ)
@@ -75,7 +77,7 @@ add_library(afsim_core STATIC ${AFSIM_LIB_SOURCES} "${CMAKE_BINARY_DIR}/generate
 target_include_directories(afsim_core PUBLIC "${CMAKE_SOURCE_DIR}/src" "${CMAKE_BINARY_DIR}/generated")
 target_link_libraries(afsim_core PUBLIC SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared
   SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
-  Eigen3::Eigen ${AFSIM_TOML} nlohmann_json::nlohmann_json Threads::Threads)
+  Eigen3::Eigen ${AFSIM_TOML} nlohmann_json::nlohmann_json OpenSSL::Crypto Threads::Threads)
 
 add_executable(afsim app/main.cpp app/commands.cpp)
 target_link_libraries(afsim PRIVATE afsim_core CLI11::CLI11)

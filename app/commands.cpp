@@ -16,7 +16,10 @@
 #include "afsim/figures/study_figures.hpp"
 #include "afsim/io/atomic_file.hpp"
 #include "afsim/io/config_loader.hpp"
+#include "afsim/io/parameter_schema.hpp"
 #include "afsim/io/run_output.hpp"
+#include "afsim/rhythm/rr_generator.hpp"
+#include "afsim/rhythm/rr_series.hpp"
 #include "afsim/simulation/run.hpp"
 #include "afsim/study/fidelity.hpp"
 #include "afsim/study/rate_study.hpp"
@@ -33,6 +36,22 @@ std::atomic<bool>& cancel_flag() {
 
 namespace {
 
+/// The names of a choice table of the schema (the values CLI11 accepts for its option).
+template <class T>
+std::vector<std::string> choice_names(const T& table) {
+  std::vector<std::string> names;
+  for (const auto& [name, value] : table) names.emplace_back(name);
+  return names;
+}
+
+/// "af (EMG RR), nsr (Gaussian RR), ..." from the library's list of rhythms.
+std::string rhythm_help() {
+  std::string s;
+  for (const auto& [name, kind] : kRhythmKinds)
+    s += (s.empty() ? "" : ", ") + std::string(name) + " (" + rhythm_kind_description(kind) + ")";
+  return s;
+}
+
 /// Options shared by every command that builds a parameter set.
 struct ModelOptions {
   std::optional<std::string> preset;
@@ -43,6 +62,9 @@ struct ModelOptions {
   std::optional<std::int64_t> beats;
   std::optional<std::int64_t> transient;
   std::optional<std::uint64_t> seed;
+  std::optional<std::string> rr_file;
+  std::optional<std::string> rr_column;
+  std::optional<std::string> rr_unit;
 
   void add_to(CLI::App* cmd, bool with_hr = true) {
     auto* p = cmd->add_option("--preset", preset, "Start from a shipped preset")
@@ -53,19 +75,35 @@ struct ModelOptions {
         ->excludes(p);
     cmd->add_option("--set", set,
                     "Override one key, e.g. --set heart.lv.E_active_mmHg_per_ml=2.5 (repeatable)");
-    cmd->add_option("--rhythm", rhythm, "af (EMG RR), nsr (Gaussian RR) or fixed (RR = 60/HR)")
-        ->check(CLI::IsMember({"af", "nsr", "fixed"}));
+    auto* rhythm_opt = cmd->add_option("--rhythm", rhythm, rhythm_help())
+                           ->check(CLI::IsMember(choice_names(kRhythmKinds)));
+    CLI::Option* hr_opt = nullptr;
     if (with_hr)
-      cmd->add_option("--hr", hr_bpm, "Mean heart rate [bpm] (AF with cv 0.24: 49.4-160.8)")
-          ->check(CLI::Number)
-          ->check(CLI::Range(20.0, 250.0));
-    cmd->add_option("--beats", beats, "Beats collected into statistics")
-        ->check(CLI::Number)
-        ->check(CLI::Range(std::int64_t{1}, std::int64_t{100000000}));
+      hr_opt =
+          cmd->add_option("--hr", hr_bpm, "Mean heart rate [bpm] (AF with cv 0.24: 49.4-160.8)")
+              ->check(CLI::Number)
+              ->check(CLI::Range(20.0, 250.0));
+    auto* beats_opt = cmd->add_option("--beats", beats, "Beats collected into statistics")
+                          ->check(CLI::Number)
+                          ->check(CLI::Range(std::int64_t{1}, std::int64_t{100000000}));
     cmd->add_option("--transient", transient, "Beats simulated and discarded first")
         ->check(CLI::Number)
         ->check(CLI::Range(std::int64_t{0}, std::int64_t{1000000}));
     cmd->add_option("--seed", seed, "Seed of the random RR stream")->check(CLI::NonNegativeNumber);
+    // A recorded rhythm fixes the rhythm, its rate and the beat count (README.md, "Recorded RR
+    // series"), so --rhythm, --hr and --beats cannot go with it.
+    auto* rr = cmd->add_option("--rr-file", rr_file,
+                               "Play back a recorded RR series: one interval a line, ann2rr -V "
+                               "output, or CSV with --rr-column (README: Recorded RR series)")
+                   ->check(CLI::ExistingFile)
+                   ->excludes(rhythm_opt)
+                   ->excludes(beats_opt);
+    if (hr_opt) rr->excludes(hr_opt);
+    cmd->add_option("--rr-column", rr_column, "CSV column of the RR intervals in --rr-file")
+        ->needs(rr);
+    cmd->add_option("--rr-unit", rr_unit, "Unit of the values in --rr-file (default: s)")
+        ->check(CLI::IsMember(choice_names(kRrUnits)))
+        ->needs(rr);
   }
 
   Parameters resolve() const {
@@ -86,6 +124,13 @@ struct ModelOptions {
     if (transient)
       req.overrides.push_back("simulation.transient_beats = " + std::to_string(*transient));
     if (seed) req.overrides.push_back("simulation.seed = " + std::to_string(*seed));
+    if (rr_file) {
+      // Relative to the working directory (the loader resolves override paths against it).
+      req.overrides.push_back("rhythm.kind = \"recorded\"");
+      req.overrides.push_back("rhythm.rr_file = " + toml_basic_string(*rr_file));
+      req.overrides.push_back("rhythm.rr_column = " + toml_basic_string(rr_column.value_or("")));
+      req.overrides.push_back("rhythm.rr_unit = " + toml_basic_string(rr_unit.value_or("s")));
+    }
     return load_parameters(req);
   }
 };
@@ -123,6 +168,13 @@ void print_summary(const RunSummary& s, const Parameters& p) {
             << p.rhythm.hr_bpm << " bpm, " << s.beats << " beats after " << s.transient_beats
             << " transient, seed " << p.simulation.seed << ", " << std::fixed
             << std::setprecision(2) << s.wall_seconds << " s\n";
+  if (p.rhythm.recorded) {
+    const RrSeriesStatistics& st = p.rhythm.recorded->statistics;
+    std::cout << "  RR file " << p.rhythm.recorded->source << ": " << st.count
+              << " intervals, mean " << std::setprecision(4) << st.mean_s << " s, SD " << st.sd_s
+              << " s, cv " << std::setprecision(3) << st.cv << ", min " << std::setprecision(4)
+              << st.min_s << " s, max " << st.max_s << " s\n";
+  }
   for (std::size_t i = 0; i < kIndexCount; ++i) {
     const auto& info = index_catalog()[i];
     std::cout << "  " << std::left << std::setw(11) << info.key << std::right << std::setw(12)
@@ -226,7 +278,7 @@ struct StudyCommand {
 
   int execute() {
     // The study is AF unless the user asks otherwise.
-    if (!model.rhythm && !model.config) model.rhythm = "af";
+    if (!model.rhythm && !model.config && !model.rr_file) model.rhythm = "af";
     const Parameters base = model.resolve();
     if (!no_figures && trace_beats == 0)
       throw ConfigError("--trace-beats 0 leaves figures 2b and 3b without data: add --no-figures");

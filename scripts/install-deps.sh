@@ -10,6 +10,7 @@ PACKAGES=(
   libcli11-dev                     # command-line parsing
   libtomlplusplus-dev              # TOML config files
   nlohmann-json3-dev               # summary.json output
+  libssl-dev                       # libcrypto: SHA-256 of recorded RR files
   libgtest-dev googletest          # unit and end-to-end tests (GoogleTest/CTest)
   libbenchmark-dev                 # Google Benchmark microbenchmarks
   gnuplot-nox                      # figures of the study

@@ -93,6 +93,9 @@ struct ValueCollector {
     for (const auto& [name, e] : table)
       if (e == f) words[std::string(s) + "." + std::string(n)] = std::string(name);
   }
+  void text(std::string_view s, std::string_view n, const std::string& f, TextKind) {
+    words[std::string(s) + "." + std::string(n)] = f;
+  }
 };
 
 ValueCollector values_of(const Parameters& p) {
@@ -523,7 +526,7 @@ TEST_F(ConfigLoader, ClosureAutoIsDumpedResolvedAndReloads) {
 // korakianitis-shi-2006 is Korakianitis & Shi 2006, key by key (docs/korakianitis-shi-2006.md)
 
 /// The keys korakianitis-shi-2006 may inherit from its base: numerics and bookkeeping, and
-/// constants of the AF/NSR rhythm and the contractility modulation that a fixed rhythm
+/// constants of the AF/NSR/recorded rhythm and the contractility modulation that a fixed rhythm
 /// without modulation never reads. Every other key is physical and set by the preset itself.
 const std::set<std::string> kKsInheritedKeys = {
     "valves.sqrt_regularisation_dP_mmHg",
@@ -532,6 +535,9 @@ const std::set<std::string> kKsInheritedKeys = {
     "rhythm.af_gamma_intercept_per_s",
     "rhythm.nsr_cv",
     "rhythm.rr_min_s",
+    "rhythm.rr_file",
+    "rhythm.rr_column",
+    "rhythm.rr_unit",
     "contractility.ratio_coefficient_mmHg_per_ml",
     "contractility.offset_mmHg_per_ml",
     "simulation.seed",
@@ -808,6 +814,32 @@ TEST_F(ConfigLoader, FuzzDictionaryHasEveryKey) {
   ASSERT_FALSE(dict.empty());
   for (const auto& k : parameter_keys())
     EXPECT_NE(dict.find("\n\"" + k + "\"\n"), std::string::npos) << k << " not in fuzz/config.dict";
+}
+
+/// Every name of every choice table the schema uses.
+struct ChoiceNameCollector {
+  std::set<std::string> names;
+  void number(std::string_view, std::string_view, const double&, std::string_view, const Range&) {}
+  void integer(std::string_view, std::string_view, const std::int64_t&, std::string_view,
+               const Range&) {}
+  void seed(std::string_view, std::string_view, const std::uint64_t&) {}
+  void flag(std::string_view, std::string_view, const bool&) {}
+  template <class E, class T>
+  void choice(std::string_view, std::string_view, const E&, const T& table) {
+    for (const auto& [name, e] : table) names.emplace(name);
+  }
+  void text(std::string_view, std::string_view, const std::string&, TextKind) {}
+};
+
+TEST_F(ConfigLoader, FuzzDictionaryHasEveryChoiceValue) {
+  const std::string dict = read_text(fs::path(AFSIM_SOURCE_DIR) / "fuzz" / "config.dict");
+  ChoiceNameCollector c;
+  const Parameters p;
+  visit_parameters(p, c);
+  EXPECT_TRUE(c.names.count("recorded") && c.names.count("ms"));  // the collector sees them
+  for (const auto& n : c.names)
+    EXPECT_NE(dict.find("\n\"\\\"" + n + "\\\"\"\n"), std::string::npos)
+        << "\"" << n << "\" not in fuzz/config.dict";
 }
 
 // Inputs that reach known toml++ 3.3.0 bugs (fuzz/README.md): an assertion in debug builds

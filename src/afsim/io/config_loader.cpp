@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <set>
 #include <sstream>
 #include <type_traits>
@@ -15,7 +16,9 @@
 
 #include "afsim/io/embedded_data.hpp"
 #include "afsim/io/parameter_schema.hpp"
+#include "afsim/io/rr_file.hpp"
 #include "afsim/rhythm/emg_distribution.hpp"
+#include "afsim/rhythm/rr_series.hpp"
 
 namespace afsim {
 
@@ -24,6 +27,9 @@ namespace {
 struct Value {
   std::variant<double, std::int64_t, bool, std::string> v;
   std::string origin;  ///< "file:line"
+  /// Directory against which a relative path value resolves: the config file's; empty (the
+  /// working directory) for presets and overrides.
+  std::filesystem::path directory;
   bool is_number() const {
     return std::holds_alternative<double>(v) || std::holds_alternative<std::int64_t>(v);
   }
@@ -52,16 +58,17 @@ std::string origin_of(const toml::node& n, const std::string& source) {
 }
 
 void flatten(const toml::table& t, const std::string& prefix, const std::string& source,
-             FlatConfig& out) {
+             const std::filesystem::path& directory, FlatConfig& out) {
   for (auto&& [k, node] : t) {
     const std::string key =
         prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
     if (const auto* sub = node.as_table()) {
-      flatten(*sub, key, source, out);
+      flatten(*sub, key, source, directory, out);
       continue;
     }
     Value val;
     val.origin = origin_of(node, source);
+    val.directory = directory;
     if (auto d = node.value_exact<double>()) {
       val.v = *d;
     } else if (auto i = node.value_exact<std::int64_t>()) {
@@ -79,11 +86,12 @@ void flatten(const toml::table& t, const std::string& prefix, const std::string&
   }
 }
 
-FlatConfig parse_toml(std::string_view text, const std::string& source) {
+FlatConfig parse_toml(std::string_view text, const std::string& source,
+                      const std::filesystem::path& directory = {}) {
   try {
     const toml::table t = toml::parse(text, source);
     FlatConfig out;
-    flatten(t, "", source, out);
+    flatten(t, "", source, directory, out);
     return out;
   } catch (const toml::parse_error& e) {
     std::ostringstream os;
@@ -225,6 +233,26 @@ struct Loader {
                         v.type_name());
     f = std::get<bool>(v.v);
   }
+  void text(std::string_view sec, std::string_view name, std::string& f, TextKind kind) {
+    const std::string key = dotted(sec, name);
+    const Value& v = get(key);
+    const auto* s = std::get_if<std::string>(&v.v);
+    if (!s)
+      throw ConfigError(v.origin + ": key '" + key + "' must be a string, got " + v.type_name());
+    // Text goes into messages and provenance lines: one line or nothing.
+    for (const unsigned char c : *s)
+      if (c < 0x20 || c == 0x7f)
+        throw ConfigError(v.origin + ": key '" + key +
+                          "' must be one line without control characters");
+    f = *s;
+    if (kind == TextKind::path && !s->empty()) {
+      std::filesystem::path path(*s);
+      if (path.is_relative()) path = v.directory / path;
+      std::error_code ec;
+      const std::filesystem::path absolute = std::filesystem::absolute(path, ec);
+      f = (ec ? path : absolute).lexically_normal().string();
+    }
+  }
   /// simulation.closure = "auto" was given: load_layers resolves it once valves.model is known.
   bool closure_auto = false;
 
@@ -283,11 +311,40 @@ struct KeyCollector {
   void choice(std::string_view s, std::string_view n, const E&, const T&) {
     keys.push_back(dotted(s, n));
   }
+  void text(std::string_view s, std::string_view n, const std::string&, TextKind) {
+    keys.push_back(dotted(s, n));
+  }
 };
+
+/// The Range of one number key of the schema (for checks of values set by the loader).
+struct RangeFinder {
+  std::string key;
+  Range range;
+  void number(std::string_view s, std::string_view n, const double&, std::string_view,
+              const Range& r) {
+    if (dotted(s, n) == key) range = r;
+  }
+  void integer(std::string_view s, std::string_view n, const std::int64_t&, std::string_view,
+               const Range& r) {
+    if (dotted(s, n) == key) range = r;
+  }
+  void seed(std::string_view, std::string_view, const std::uint64_t&) {}
+  void flag(std::string_view, std::string_view, const bool&) {}
+  template <class E, class T>
+  void choice(std::string_view, std::string_view, const E&, const T&) {}
+  void text(std::string_view, std::string_view, const std::string&, TextKind) {}
+};
+
+Range schema_range(const std::string& key) {
+  RangeFinder finder{key, {}};
+  const Parameters p;
+  visit_parameters(p, finder);
+  return finder.range;
+}
 
 /// `s` as a TOML basic string: quotes, backslashes and control characters escaped, so that a
 /// name such as `a"b` (legal in a TOML literal string) is written back loadable.
-std::string toml_basic_string(std::string_view s) {
+std::string basic_string(std::string_view s) {
   std::string out = "\"";
   for (const char c : s) {
     switch (c) {
@@ -365,6 +422,10 @@ struct TomlWriter {
     for (const auto& [name, e] : table)
       if (e == f) os << n << " = \"" << name << "\"\n";
   }
+  void text(std::string_view s, std::string_view n, const std::string& f, TextKind) {
+    begin(s);
+    os << n << " = " << basic_string(f) << '\n';
+  }
 };
 
 std::string read_file(const std::filesystem::path& path) {
@@ -379,6 +440,8 @@ std::string read_file(const std::filesystem::path& path) {
 }
 
 }  // namespace
+
+std::string toml_basic_string(std::string_view s) { return basic_string(s); }
 
 std::vector<std::string> preset_names() {
   std::vector<std::string> out;
@@ -395,19 +458,58 @@ std::vector<std::string> parameter_keys() {
 
 std::string parameters_to_toml(const Parameters& p) {
   TomlWriter w;
-  w.os << "# afsim resolved parameter set\nname = " << toml_basic_string(p.preset) << '\n';
+  w.os << "# afsim resolved parameter set\nname = " << basic_string(p.preset) << '\n';
   visit_parameters(p, w);
   return w.os.str();
 }
 
 namespace {
 
+/// Reads rhythm.rr_file into rhythm.recorded; sets hr_bpm and simulation.beats from it
+/// (config_loader.hpp). `beats_by_user`: simulation.beats came from the config file or --set.
+void load_recorded_rhythm(
+    Parameters& p, const FlatConfig& cfg, bool beats_by_user,
+    const std::function<std::string(const std::filesystem::path&)>& read_rr_file) {
+  const std::filesystem::path path(p.rhythm.rr_file);
+  const std::string bytes = read_rr_file ? read_rr_file(path) : read_rr_file_bytes(path);
+  auto series = std::make_shared<RrSeries>(
+      make_rr_series(bytes, p.rhythm.rr_file, {p.rhythm.rr_column, p.rhythm.rr_unit}));
+  const RrSeriesStatistics& st = series->statistics;
+  const auto count = st.count;
+  const Range beats_range = schema_range("simulation.beats");
+  if (!beats_range.contains(static_cast<double>(count)))
+    throw RrFileError(p.rhythm.rr_file + ": " + std::to_string(count) +
+                      " RR intervals; simulation.beats admits " + describe_range(beats_range, "1"));
+  if (beats_by_user && p.simulation.beats != count)
+    throw ConfigError(cfg.at("simulation.beats").origin +
+                      ": simulation.beats = " + std::to_string(p.simulation.beats) +
+                      ", but a recorded rhythm collects every interval of " + p.rhythm.rr_file +
+                      ": " + std::to_string(count) + " (leave simulation.beats out, or set it to " +
+                      std::to_string(count) + ")");
+  const double hr_bpm = 60.0 / st.mean_s;
+  const Range hr_range = schema_range("rhythm.hr_bpm");
+  if (!hr_range.contains(hr_bpm)) {
+    std::ostringstream os;
+    os.precision(4);
+    os << p.rhythm.rr_file << ": the mean RR " << st.mean_s << " s is a heart rate of " << hr_bpm
+       << " bpm, outside the range of rhythm.hr_bpm: " << describe_range(hr_range, "bpm");
+    throw RrFileError(os.str());
+  }
+  p.rhythm.hr_bpm = hr_bpm;
+  p.simulation.beats = count;
+  p.rhythm.recorded = std::move(series);
+}
+
 /// The one loading path: `file_text` is the config file's contents (named `file_name` in
 /// messages), or nullopt when there is no config file.
 Parameters load_layers(const ConfigRequest& req, std::optional<std::string_view> file_text,
                        const std::string& file_name) {
   FlatConfig file_layer;
-  if (file_text) file_layer = parse_toml(*file_text, file_name);
+  if (file_text)
+    file_layer = parse_toml(*file_text, file_name, std::filesystem::path(file_name).parent_path());
+  // Keys the user gave (config file, overrides), as opposed to the preset's.
+  std::set<std::string> user_keys;
+  for (const auto& [k, v] : file_layer) user_keys.insert(k);
   std::optional<std::string> base = req.preset;
   if (auto it = file_layer.find("base"); it != file_layer.end()) {
     if (!std::holds_alternative<std::string>(it->second.v))
@@ -428,7 +530,10 @@ Parameters load_layers(const ConfigRequest& req, std::optional<std::string_view>
       throw ConfigError(
           layer.at("base").origin +
           ": 'base' cannot be set with --set (use --preset, or base = in the config)");
-    for (auto& [k, v] : layer) cfg[k] = v;
+    for (auto& [k, v] : layer) {
+      user_keys.insert(k);
+      cfg[k] = v;
+    }
   }
 
   Parameters p;
@@ -455,6 +560,8 @@ Parameters load_layers(const ConfigRequest& req, std::optional<std::string_view>
   } else {
     p.preset = base.value_or(file_name);
   }
+  if (p.rhythm.kind == RhythmKind::recorded && !p.rhythm.rr_file.empty())
+    load_recorded_rhythm(p, cfg, user_keys.count("simulation.beats") > 0, req.read_rr_file);
   try {
     validate_parameters(p);
   } catch (const ConfigError& e) {
@@ -494,6 +601,30 @@ void validate_parameters(const Parameters& p) {
         "simulation.closure = \"angle\" needs valves.model = \"dynamic\" (ideal valves have no "
         "leaflet angle)");
   const double mean_rr = 60.0 / p.rhythm.hr_bpm;
+  if (p.rhythm.kind == RhythmKind::recorded) {
+    if (p.rhythm.rr_file.empty())
+      throw ConfigError(
+          "rhythm.kind = \"recorded\" needs rhythm.rr_file, a file of RR intervals (afsim run "
+          "--rr-file FILE)");
+    if (!p.rhythm.recorded)
+      throw ConfigError("rhythm.kind = \"recorded\": the intervals of " + p.rhythm.rr_file +
+                        " are not loaded (load the parameters with load_parameters)");
+    const RrSeriesStatistics& st = p.rhythm.recorded->statistics;
+    if (p.simulation.beats != st.count)
+      throw ConfigError("simulation.beats = " + std::to_string(p.simulation.beats) +
+                        " must be the number of intervals of " + p.rhythm.rr_file + " (" +
+                        std::to_string(st.count) + ") with a recorded rhythm");
+    if (p.rhythm.hr_bpm != 60.0 / st.mean_s)
+      throw ConfigError("rhythm.hr_bpm = " + std::to_string(p.rhythm.hr_bpm) +
+                        " must be 60 / mean RR of " + p.rhythm.rr_file + " (" +
+                        std::to_string(60.0 / st.mean_s) + ") with a recorded rhythm");
+    return;  // rr_min_s bounds random draws only
+  }
+  if (!p.rhythm.rr_file.empty())
+    throw ConfigError(
+        "rhythm.rr_file = " + basic_string(p.rhythm.rr_file) + " is set, but rhythm.kind = \"" +
+        to_string(p.rhythm.kind) +
+        "\": set rhythm.kind = \"recorded\" to play the file back, or rr_file = \"\"");
   if (p.rhythm.kind == RhythmKind::af) {
     std::pair<double, double> range;
     try {

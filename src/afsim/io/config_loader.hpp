@@ -8,7 +8,17 @@
 // simulation.closure = "auto" is resolved here, after every key is read: "angle" with
 // valves.model = "dynamic", "flow" with "ideal". Parameters only ever holds flow or angle, and
 // parameters_to_toml writes the resolved value. An explicit "angle" with ideal valves is an error.
+//
+// Recorded rhythm (rhythm.kind = "recorded", README "Recorded RR series"): rhythm.rr_file names
+// a file of RR intervals (io/rr_file.hpp), resolved to an absolute path (a relative path against
+// the directory of the config file that gives it; given by --set, against the working
+// directory). The loader reads it into rhythm.recorded and sets from it rhythm.hr_bpm = 60 /
+// mean RR (whatever the layers said) and simulation.beats = the number of intervals: a
+// simulation.beats given by the config file or an override (not the preset) must be that
+// number. A non-empty rr_file with another kind, and kind = "recorded" without rr_file, are
+// errors.
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -28,6 +38,9 @@ struct ConfigRequest {
   std::optional<std::string> preset;          ///< --preset NAME
   std::optional<std::filesystem::path> file;  ///< --config FILE
   std::vector<std::string> overrides;         ///< --set KEY=VALUE, in order
+  /// Reads the bytes of rhythm.rr_file (the resolved path); empty: from the file system
+  /// (read_rr_file_bytes). Lets the fuzz target load recorded rhythms without touching files.
+  std::function<std::string(const std::filesystem::path&)> read_rr_file;
 };
 
 Parameters load_parameters(const ConfigRequest& request);
@@ -45,5 +58,8 @@ std::vector<std::string> preset_names();
 std::string parameters_to_toml(const Parameters& p);
 /// Every configuration key, dotted ("heart.lv.V0_ml").
 std::vector<std::string> parameter_keys();
+/// `s` as a TOML basic string ("..." with quotes, backslashes and control characters escaped),
+/// e.g. to pass a file name as an override: "rhythm.rr_file = " + toml_basic_string(path).
+std::string toml_basic_string(std::string_view s);
 
 }  // namespace afsim

@@ -7,6 +7,8 @@
 //   integer(key, int64_t& field, unit, Range)    (also used for the uint64 seed)
 //   flag(key, bool& field)
 //   choice(key, Enum& field, table of {"name", Enum::value})
+//   text(key, std::string& field, TextKind)      (a string; TextKind::path: a file name that
+//                                                 the loader resolves, see config_loader.hpp)
 #include <array>
 #include <cstdint>
 #include <limits>
@@ -33,6 +35,10 @@ struct Range {
   }
 };
 
+/// What a text key holds: free text, or the name of a file (resolved when loaded: a relative
+/// path against the directory of the config file that gave it, else the working directory).
+enum class TextKind { plain, path };
+
 template <class E, std::size_t N>
 using ChoiceTable = std::array<std::pair<std::string_view, E>, N>;
 
@@ -42,8 +48,11 @@ inline constexpr ChoiceTable<SystoleScaling, 3> kSystoleScalings = {
     {{"sqrt_rr", SystoleScaling::sqrt_rr},
      {"linear_rr", SystoleScaling::linear_rr},
      {"fixed", SystoleScaling::fixed}}};
-inline constexpr ChoiceTable<RhythmKind, 3> kRhythmKinds = {
-    {{"af", RhythmKind::af}, {"nsr", RhythmKind::nsr}, {"fixed", RhythmKind::fixed}}};
+inline constexpr ChoiceTable<RhythmKind, 4> kRhythmKinds = {{{"af", RhythmKind::af},
+                                                             {"nsr", RhythmKind::nsr},
+                                                             {"fixed", RhythmKind::fixed},
+                                                             {"recorded", RhythmKind::recorded}}};
+inline constexpr ChoiceTable<RrUnit, 2> kRrUnits = {{{"s", RrUnit::s}, {"ms", RrUnit::ms}}};
 inline constexpr ChoiceTable<ContractilityModulation, 3> kModulations = {
     {{"none", ContractilityModulation::none},
      {"mean_preserving", ContractilityModulation::mean_preserving},
@@ -129,6 +138,9 @@ void visit_parameters(P& p, V&& v) {
   v.number("rhythm", "af_gamma_intercept_per_s", p.rhythm.af_gamma_intercept_per_s, "1/s", Range{});
   v.number("rhythm", "nsr_cv", p.rhythm.nsr_cv, "1", Range{0, 1, false, true});
   v.number("rhythm", "rr_min_s", p.rhythm.rr_min_s, "s", Range{0, 2, false, true});
+  v.text("rhythm", "rr_file", p.rhythm.rr_file, TextKind::path);
+  v.text("rhythm", "rr_column", p.rhythm.rr_column, TextKind::plain);
+  v.choice("rhythm", "rr_unit", p.rhythm.rr_unit, kRrUnits);
 
   v.choice("contractility", "modulation", p.contractility.modulation, kModulations);
   v.number("contractility", "ratio_coefficient_mmHg_per_ml",

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "afsim/io/parameter_schema.hpp"
+#include "afsim/rhythm/rr_series.hpp"
 #include "afsim/version.hpp"
 
 namespace afsim {
@@ -40,6 +41,9 @@ struct JsonWriter {
     for (const auto& [name, e] : table)
       if (e == f) at(s)[std::string(n)] = std::string(name);
   }
+  void text(std::string_view s, std::string_view n, const std::string& f, TextKind) {
+    at(s)[std::string(n)] = f;
+  }
 };
 
 nlohmann::json finite_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nullptr; }
@@ -60,11 +64,26 @@ nlohmann::json parameters_to_json(const Parameters& p) {
   return j;
 }
 
+nlohmann::json recorded_rr_to_json(const RrSeries& r) {
+  const RrSeriesStatistics& st = r.statistics;
+  return {{"file", r.source},
+          {"sha256", r.sha256},
+          {"size_bytes", r.size_bytes},
+          {"count", st.count},
+          {"mean_s", finite_or_null(st.mean_s)},
+          {"sd_s", finite_or_null(st.sd_s)},
+          {"cv", finite_or_null(st.cv)},
+          {"min_s", finite_or_null(st.min_s)},
+          {"max_s", finite_or_null(st.max_s)}};
+}
+
 std::string csv_provenance(const Parameters& p) {
   std::ostringstream os;
   os << "# afsim " << kVersion << " preset=" << p.preset << " seed=" << p.simulation.seed
-     << " rhythm=" << to_string(p.rhythm.kind) << " hr_bpm=" << p.rhythm.hr_bpm << "\n"
-     << "# parameters=" << parameters_to_json(p).dump() << "\n";
+     << " rhythm=" << to_string(p.rhythm.kind) << " hr_bpm=" << p.rhythm.hr_bpm << "\n";
+  if (p.rhythm.recorded)
+    os << "# recorded_rr=" << recorded_rr_to_json(*p.rhythm.recorded).dump() << "\n";
+  os << "# parameters=" << parameters_to_json(p).dump() << "\n";
   return os.str();
 }
 
@@ -104,6 +123,7 @@ nlohmann::json summary_to_json(const RunSummary& s, const Parameters& p) {
                                   {"kind", to_string(info.kind)}};
   }
   j["indexes"] = idx;
+  if (p.rhythm.recorded) j["recorded_rr"] = recorded_rr_to_json(*p.rhythm.recorded);
   j["parameters"] = parameters_to_json(p);
   return j;
 }

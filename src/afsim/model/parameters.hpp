@@ -6,9 +6,12 @@
 // through the schema in io/parameter_schema.hpp, which is the single list of
 // keys, units and admissible ranges.
 #include <cstdint>
+#include <memory>
 #include <string>
 
 namespace afsim {
+
+struct RrSeries;  // rhythm/rr_series.hpp: the intervals of a recorded RR file
 
 /// Time-varying elastance chamber: P = p0 + (E_passive + E_active * e(t)) * (V - V0).
 struct ChamberParameters {
@@ -52,7 +55,9 @@ struct CircuitParameters {
 
 enum class ValveModel { dynamic, ideal };
 enum class SystoleScaling { sqrt_rr, linear_rr, fixed };
-enum class RhythmKind { af, nsr, fixed };
+enum class RhythmKind { af, nsr, fixed, recorded };
+/// Unit of the values of an RR file (rhythm.rr_unit).
+enum class RrUnit { s, ms };
 enum class ContractilityModulation { none, mean_preserving, absolute };
 enum class ClosureDefinition { flow, angle };
 enum class EndDiastolePairing { following, preceding };
@@ -90,7 +95,16 @@ struct RhythmParameters {
   double af_gamma_slope_per_s2 = 0;  ///< gamma = slope * mu + intercept
   double af_gamma_intercept_per_s = 0;
   double nsr_cv = 0;    ///< NSR Gaussian RR sigma/mu
-  double rr_min_s = 0;  ///< draws below this are redrawn (refractory floor)
+  double rr_min_s = 0;  ///< draws below this are redrawn (refractory floor; random kinds only)
+  /// Recorded rhythm (kind = recorded): the file of RR intervals, "" for none. The loader
+  /// resolves it to an absolute path (a relative one against the config file's directory, or
+  /// the working directory for --set / --rr-file).
+  std::string rr_file;
+  std::string rr_column;  ///< CSV column of the intervals; "" = plain text (io/rr_file.hpp)
+  RrUnit rr_unit = RrUnit::s;
+  /// The intervals of rr_file, read by the config loader when kind = recorded (else null).
+  /// With it, hr_bpm = 60 / mean RR and simulation.beats = the number of intervals.
+  std::shared_ptr<const RrSeries> recorded;
 };
 
 /// E_max(n) = a * RR_{n-1}/RR_{n-2} + b (SPEC section 5 (3)).
@@ -153,6 +167,7 @@ struct Parameters {
 const char* to_string(ValveModel);
 const char* to_string(SystoleScaling);
 const char* to_string(RhythmKind);
+const char* to_string(RrUnit);
 const char* to_string(ContractilityModulation);
 const char* to_string(ClosureDefinition);
 const char* to_string(EndDiastolePairing);

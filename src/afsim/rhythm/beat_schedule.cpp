@@ -9,7 +9,8 @@ BeatSchedule::BeatSchedule(const Parameters& p, std::unique_ptr<RrGenerator> rr)
       con_(p.contractility),
       E_lv_active_(p.heart.lv.E_active_mmHg_per_ml),
       E_lv_passive_(p.heart.lv.E_passive_mmHg_per_ml),
-      rr_(std::move(rr)) {}
+      rr_(std::move(rr)),
+      transient_beats_(p.simulation.transient_beats) {}
 
 double BeatSchedule::systolic_scale(double rr_s) const {
   switch (act_.systole_scaling) {
@@ -27,7 +28,12 @@ Beat BeatSchedule::next() {
   Beat b;
   b.index = n_;
   b.onset_s = t_next_s_;
-  b.rr_s = override_rr_s_ > 0 ? override_rr_s_ : rr_->next_rr_s();
+  if (override_rr_s_ > 0)
+    b.rr_s = override_rr_s_;
+  else if (n_ < transient_beats_ && rr_->transient_rr_s() > 0)
+    b.rr_s = rr_->transient_rr_s();
+  else
+    b.rr_s = rr_->next_rr_s();
   const double scale = systolic_scale(b.rr_s);
   b.drive.ventricle = {b.onset_s, act_.T_vcp_at_1s_s * scale, act_.T_vrp_at_1s_s * scale};
 

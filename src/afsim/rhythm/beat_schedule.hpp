@@ -1,7 +1,9 @@
 #pragma once
 // Beat schedule: turns the RR sequence into what drives the heart during each beat.
 //
-// At the onset of beat n (SPEC 7, "beat bookkeeping") the RR interval RR_n is drawn and
+// At the onset of beat n (SPEC 7, "beat bookkeeping") the RR interval RR_n is drawn (the
+// first simulation.transient_beats beats take the generator's transient_rr_s instead, if it
+// has one: a recorded series runs its transient at its mean RR) and
 //   T_vcp,n = T_vcp(1 s) * s(RR_n),  T_vrp,n = T_vrp(1 s) * s(RR_n),
 //   s = sqrt(RR_n / 1 s) (default), RR_n / 1 s (linear) or 1 (fixed);
 //   atrial bump (sinus rhythm): start onset_n + f_on RR_n, width f_w RR_n;
@@ -42,6 +44,7 @@ class BeatSchedule {
   double E_lv_passive_ = 0;
   std::unique_ptr<RrGenerator> rr_;
   double override_rr_s_ = 0;
+  std::int64_t transient_beats_ = 0;
   std::int64_t n_ = 0;
   double t_next_s_ = 0;
   double rr_prev1_s_ = 0, rr_prev2_s_ = 0;

@@ -101,6 +101,41 @@ std::string FixedRrGenerator::description() const {
   return buffer;
 }
 
+RecordedRrGenerator::RecordedRrGenerator(std::shared_ptr<const RrSeries> series)
+    : series_(std::move(series)) {
+  require(series_ != nullptr && !series_->intervals_s.empty(),
+          "RecordedRrGenerator: the series has no intervals");
+}
+
+double RecordedRrGenerator::next_rr_s() {
+  const auto& rr = series_->intervals_s;
+  return next_ < rr.size() ? rr[next_++] : mean_rr_s();
+}
+
+std::string RecordedRrGenerator::description() const {
+  const RrSeriesStatistics& st = series_->statistics;
+  char buffer[160];
+  std::snprintf(buffer, sizeof buffer,
+                "Recorded RR: %lld intervals, mean %.4f s (%.1f bpm), sd %.4f s, cv %.3f, from ",
+                static_cast<long long>(st.count), st.mean_s, kSecondsPerMinute / st.mean_s, st.sd_s,
+                st.cv);
+  return buffer + series_->source;
+}
+
+const char* rhythm_kind_description(RhythmKind kind) {
+  switch (kind) {
+    case RhythmKind::af:
+      return "EMG RR";
+    case RhythmKind::nsr:
+      return "Gaussian RR";
+    case RhythmKind::fixed:
+      return "RR = 60/HR";
+    case RhythmKind::recorded:
+      return "the RR intervals of --rr-file";
+  }
+  return "?";
+}
+
 std::unique_ptr<RrGenerator> make_rr_generator(const RhythmParameters& rhythm, std::uint64_t seed,
                                                std::uint64_t stream_id) {
   require(std::isfinite(rhythm.hr_bpm) && rhythm.hr_bpm > 0.0,
@@ -119,6 +154,10 @@ std::unique_ptr<RrGenerator> make_rr_generator(const RhythmParameters& rhythm, s
                                                    RandomStream(seed, stream_id), rhythm.rr_min_s);
     case RhythmKind::fixed:
       return std::make_unique<FixedRrGenerator>(mean_rr_s);
+    case RhythmKind::recorded:
+      require(rhythm.recorded != nullptr,
+              "make_rr_generator: a recorded rhythm needs its series (rhythm.recorded)");
+      return std::make_unique<RecordedRrGenerator>(rhythm.recorded);
   }
   throw std::invalid_argument("make_rr_generator: unknown rhythm kind");
 }

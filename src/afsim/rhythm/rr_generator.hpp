@@ -5,6 +5,9 @@
 //         (emg_distribution.hpp) with mean mu = 60 / hr_bpm and cv = af_cv
 //   nsr   RR ~ N(mu, (nsr_cv * mu)^2), mu = 60 / hr_bpm
 //   fixed RR = 60 / hr_bpm every beat
+//   recorded  the intervals of an RR file (rhythm.recorded, rr_series.hpp) in file order; the
+//         transient beats run at the series' mean RR (transient_rr_s), so that every interval
+//         of the file is a collected beat
 // Random draws below rr_min_s (refractory floor) are rejected and redrawn; the number of
 // rejections is counted. Draws are independent across beats (no autocorrelation).
 #include <cstdint>
@@ -14,6 +17,7 @@
 #include "afsim/model/parameters.hpp"
 #include "afsim/rhythm/emg_distribution.hpp"
 #include "afsim/rhythm/random_stream.hpp"
+#include "afsim/rhythm/rr_series.hpp"
 
 namespace afsim {
 
@@ -25,6 +29,9 @@ class RrGenerator {
   /// Mean RR of the underlying (untruncated) distribution [s].
   virtual double mean_rr_s() const = 0;
   virtual std::string description() const = 0;
+  /// RR of every transient beat [s] (BeatSchedule), without a draw; 0: transient beats are
+  /// drawn with next_rr_s like the collected ones (the random and fixed rhythms).
+  virtual double transient_rr_s() const { return 0; }
 };
 
 /// A run of this many consecutive rejected draws throws std::runtime_error (rr_min_s far in
@@ -84,10 +91,35 @@ class FixedRrGenerator final : public RrGenerator {
   double rr_s_;
 };
 
+/// Plays back a recorded series: next_rr_s returns its intervals in order, then its mean RR
+/// (for the beats simulated after the last collected one to complete it); the transient beats
+/// run at the mean RR.
+class RecordedRrGenerator final : public RrGenerator {
+ public:
+  /// Throws std::invalid_argument for a null or empty series.
+  explicit RecordedRrGenerator(std::shared_ptr<const RrSeries> series);
+  double next_rr_s() override;
+  double mean_rr_s() const override { return series_->statistics.mean_s; }
+  double transient_rr_s() const override { return mean_rr_s(); }
+  std::string description() const override;
+
+  /// Intervals returned so far (at most the series' count).
+  std::size_t played() const { return next_; }
+
+ private:
+  std::shared_ptr<const RrSeries> series_;
+  std::size_t next_ = 0;
+};
+
+/// One line for each rhythm kind (help texts): "EMG RR", "Gaussian RR", ...
+const char* rhythm_kind_description(RhythmKind kind);
+
 /// af -> EmgRrGenerator(EmgDistribution::from_rate_law(60/hr, af_cv, slope, intercept)),
 /// nsr -> GaussianRrGenerator(60/hr, nsr_cv * 60/hr), fixed -> FixedRrGenerator(60/hr);
+/// recorded -> RecordedRrGenerator(rhythm.recorded);
 /// random kinds use RandomStream(seed, stream_id) and rhythm.rr_min_s.
-/// Throws std::invalid_argument for hr_bpm <= 0 or an inadmissible parameter set.
+/// Throws std::invalid_argument for hr_bpm <= 0, a recorded kind without its series, or an
+/// inadmissible parameter set.
 std::unique_ptr<RrGenerator> make_rr_generator(const RhythmParameters& rhythm, std::uint64_t seed,
                                                std::uint64_t stream_id);
 

@@ -59,6 +59,11 @@ StudyResult run_rate_study(const StudyRequest& req, const StudyProgress& progres
   std::vector<HeartRateOutputs> outputs(n);
   std::vector<std::exception_ptr> errors(n);
 
+  // The study sets the heart rate of each run; a recorded series has its own.
+  if (req.base.rhythm.kind == RhythmKind::recorded)
+    throw ConfigError("the rate study sets the heart rate of each run, but a recorded RR series (" +
+                      req.base.rhythm.rr_file +
+                      ") has its own: play it back with afsim run --rr-file");
   // Parameters of every heart rate are resolved and validated before anything runs.
   for (std::size_t i = 0; i < n; ++i) {
     Parameters p = req.base;

@@ -50,7 +50,7 @@ std::uint64_t heart_rate_stream_id(double hr_bpm);
 
 /// Runs every heart rate and writes the per-HR outputs (hr_<hr>/beats.csv, summary.json,
 /// trace.csv) atomically. Throws (naming the heart rate) if any run fails; nothing of a
-/// failed study is committed.
+/// failed study is committed. A recorded rhythm (fixed rate) is a ConfigError.
 StudyResult run_rate_study(const StudyRequest& request, const StudyProgress& progress = {});
 
 /// Table 1 from the runs (keys and units of the reference table, index catalog order).
