@@ -442,6 +442,189 @@ TEST_F(CliBadInput, ParamsCommandReportsInputErrorsTheSameWay) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// Recorded RR series (--rr-file, rhythm.rr_file): "file:line: what is wrong", exit 2, no output
+
+TEST_F(CliBadInput, RrFileValueLooksLikeMilliseconds) {
+  const fs::path f = root_ / "rr-ms.txt";
+  write_text(f, "# RR [ms]\n812\n790\n");
+  EXPECT_EQ(expect_input_error({"run", "--rr-file", f.string()}, {f.string() + ":2"}),
+            "afsim: error: " + f.string() +
+                ":2: RR interval 812 s is implausible: expected 0.2 to 3 s (20 to 300 bpm); it "
+                "looks like milliseconds: use --rr-unit ms (rhythm.rr_unit = \"ms\")");
+}
+
+TEST_F(CliBadInput, RrFileValueLooksLikeSeconds) {
+  const fs::path f = root_ / "rr-s.txt";
+  write_text(f, "0.812\n0.790\n");
+  EXPECT_EQ(
+      expect_input_error({"run", "--rr-file", f.string(), "--rr-unit", "ms"}, {f.string() + ":1"}),
+      "afsim: error: " + f.string() +
+          ":1: RR interval 0.812 ms is implausible: expected 200 to 3000 ms (20 to 300 bpm); it "
+          "looks like seconds: use --rr-unit s (rhythm.rr_unit = \"s\")");
+}
+
+TEST_F(CliBadInput, RrFileIntervalOutsideThePhysiologicalRange) {
+  const fs::path f = root_ / "pause.txt";
+  write_text(f, "0.8\n0.9\n4.2\n");
+  expect_input_error({"run", "--rr-file", f.string()},
+                     {f.string() + ":3: RR interval 4.2 s is implausible: expected 0.2 to 3 s"});
+}
+
+TEST_F(CliBadInput, RrFileValueIsNotANumber) {
+  const fs::path f = root_ / "word.txt";
+  write_text(f, "0.8\nN\n");
+  expect_input_error({"run", "--rr-file", f.string()}, {f.string() + ":2: 'N' is not a number"});
+}
+
+TEST_F(CliBadInput, RrFileValueIsNotFinite) {
+  const fs::path f = root_ / "nan.txt";
+  write_text(f, "0.8\nnan\n");
+  expect_input_error({"run", "--rr-file", f.string()},
+                     {f.string() + ":2: 'nan' is not a finite number"});
+}
+
+TEST_F(CliBadInput, RrFileLineWithThreeFields) {
+  const fs::path f = root_ / "three.txt";
+  write_text(f, "12.344\tN\t0.812\n");
+  expect_input_error({"run", "--rr-file", f.string()},
+                     {f.string() + ":1: 3 fields; expected one RR interval a line, or two"});
+}
+
+TEST_F(CliBadInput, RrFileCsvWithoutColumn) {
+  const fs::path f = root_ / "rr.csv";
+  write_text(f, "t_s,rr_s\n0.0,0.8\n");
+  expect_input_error({"run", "--rr-file", f.string()},
+                     {f.string() + ":1: 't_s,rr_s' has commas", "--rr-column NAME"});
+}
+
+TEST_F(CliBadInput, RrFileMixedLayouts) {
+  const fs::path f = root_ / "mixed.txt";
+  write_text(f, "0.8\n12.3 0.9\n");
+  expect_input_error({"run", "--rr-file", f.string()},
+                     {f.string() + ":2: 2 fields, but line 1 has 1"});
+}
+
+TEST_F(CliBadInput, RrFileAnn2rrStartTimesNotIncreasing) {
+  const fs::path f = root_ / "ann2rr.txt";
+  write_text(f, "12.344\t0.812\n11.000\t0.790\n");
+  expect_input_error(
+      {"run", "--rr-file", f.string()},
+      {f.string() + ":2: start time 11.000 is not after the previous line's 12.344"});
+}
+
+TEST_F(CliBadInput, RrFileWithoutIntervals) {
+  const fs::path f = root_ / "empty.txt";
+  write_text(f, "# nothing recorded\n\n");
+  expect_input_error({"run", "--rr-file", f.string()}, {f.string() + ": no RR intervals"});
+}
+
+TEST_F(CliBadInput, RrFileCsvColumnMissing) {
+  const fs::path f = root_ / "holter.csv";
+  write_text(f, "time_s,RR_ms\n0.0,812\n");
+  expect_input_error(
+      {"run", "--rr-file", f.string(), "--rr-column", "rr"},
+      {f.string() + ":1: no column 'rr' in the CSV header (columns: time_s, RR_ms)"});
+}
+
+TEST_F(CliBadInput, RrFileCsvRowWithTooFewFields) {
+  const fs::path f = root_ / "short.csv";
+  write_text(f, "time_s,RR_ms\n0.0,812\n0.812\n");
+  expect_input_error({"run", "--rr-file", f.string(), "--rr-column", "RR_ms", "--rr-unit", "ms"},
+                     {f.string() + ":3: 1 field, but the CSV header (line 1) has 2"});
+}
+
+TEST_F(CliBadInput, RrFileCsvEmptyValue) {
+  const fs::path f = root_ / "gap.csv";
+  write_text(f, "time_s,RR_ms\n0.0,812\n0.812,\n");
+  expect_input_error({"run", "--rr-file", f.string(), "--rr-column", "RR_ms", "--rr-unit", "ms"},
+                     {f.string() + ":3: column 'RR_ms' is empty"});
+}
+
+TEST_F(CliBadInput, RrFileDoesNotExist) {
+  const fs::path f = root_ / "no-such.txt";
+  expect_input_error({"run", "--rr-file", f.string()}, {"--rr-file", "File does not exist"});
+}
+
+TEST_F(CliBadInput, RrFileWithBeats) {
+  const fs::path f = root_ / "rr.txt";
+  write_text(f, "0.8\n");
+  expect_input_error({"run", "--rr-file", f.string(), "--beats", "10"},
+                     {"--beats excludes --rr-file"});
+}
+
+TEST_F(CliBadInput, RrFileWithHeartRate) {
+  const fs::path f = root_ / "rr.txt";
+  write_text(f, "0.8\n");
+  expect_input_error({"run", "--rr-file", f.string(), "--hr", "90"}, {"--hr excludes --rr-file"});
+}
+
+TEST_F(CliBadInput, RrFileWithRhythm) {
+  const fs::path f = root_ / "rr.txt";
+  write_text(f, "0.8\n");
+  expect_input_error({"run", "--rr-file", f.string(), "--rhythm", "af"},
+                     {"--rhythm excludes --rr-file"});
+}
+
+TEST_F(CliBadInput, RrColumnWithoutRrFile) {
+  expect_input_error({"run", "--rr-column", "RR"}, {"--rr-column requires --rr-file"});
+}
+
+TEST_F(CliBadInput, RrUnitNotSOrMs) {
+  const fs::path f = root_ / "rr.txt";
+  write_text(f, "0.8\n");
+  expect_input_error({"run", "--rr-file", f.string(), "--rr-unit", "min"},
+                     {"--rr-unit", "min not in {s,ms}"});
+}
+
+TEST_F(CliBadInput, RecordedRhythmWithoutRrFile) {
+  expect_input_error({"run", "--rhythm", "recorded"},
+                     {"rhythm.kind = \"recorded\" needs rhythm.rr_file"});
+}
+
+TEST_F(CliBadInput, RrFileInConfigWithAnotherRhythm) {
+  write_text(root_ / "rr.txt", "0.8\n");
+  const auto cfg = based_config("rr-af.toml", "[rhythm]\nrr_file = \"rr.txt\"\n");
+  expect_input_error({"run", "--config", cfg.string()},
+                     {cfg.string() + ": rhythm.rr_file = \"" + (root_ / "rr.txt").string() +
+                      "\" is set, but rhythm.kind = \"af\""});
+}
+
+TEST_F(CliBadInput, RrFileInConfigIsMissing) {
+  const auto cfg =
+      based_config("rr-missing.toml", "[rhythm]\nkind = \"recorded\"\nrr_file = \"data/rr.txt\"\n");
+  expect_input_error({"run", "--config", cfg.string()}, {(root_ / "data" / "rr.txt").string() +
+                                                         ": cannot read RR file (no such file)"});
+}
+
+TEST_F(CliBadInput, RecordedRhythmWithOtherBeatsInConfig) {
+  write_text(root_ / "rr.txt", "0.8\n0.9\n");
+  const auto cfg = based_config(
+      "rr-beats.toml",
+      "[rhythm]\nkind = \"recorded\"\nrr_file = \"rr.txt\"\n[simulation]\nbeats = 5\n");
+  expect_input_error({"run", "--config", cfg.string()},
+                     {cfg.string() +
+                      ":6: simulation.beats = 5, but a recorded rhythm collects "
+                      "every interval of " +
+                      (root_ / "rr.txt").string() + ": 2"});
+}
+
+TEST_F(CliBadInput, RrFileMeanHeartRateAboveTheRange) {
+  const fs::path f = root_ / "fast.txt";
+  write_text(f, "0.21\n0.22\n");
+  expect_input_error({"run", "--rr-file", f.string()},
+                     {f.string() + ": the mean RR 0.215 s is a heart rate of 279.1 bpm, outside "
+                                   "the range of rhythm.hr_bpm: [20, 250] bpm"});
+}
+
+TEST_F(CliBadInput, StudyWithRrFile) {
+  const fs::path f = root_ / "rr.txt";
+  write_text(f, "0.8\n0.9\n");
+  expect_input_error({"study", "--rr-file", f.string(), "--quiet", "--no-figures"},
+                     {"the rate study sets the heart rate of each run, but a recorded RR series (" +
+                      f.string() + ") has its own"});
+}
+
+// ---------------------------------------------------------------------------------------------
 // Unwritable output locations
 
 TEST_F(CliBadInput, OutputPathBelowARegularFile) {
