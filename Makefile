@@ -35,24 +35,32 @@ sanitize: deps
 	cmake --build build-asan -j $(JOBS)
 	cd build-asan && ctest --output-on-failure -j $(JOBS) -LE fidelity
 
-## libFuzzer + ASan + UBSan on the config loader for FUZZ_SECONDS (fuzz/README.md). New corpus
-## entries and crash artifacts go to build-fuzz/, never into the repository; any finding fails.
+## libFuzzer + ASan + UBSan on the config loader (fuzz_config) and the RR-file parser
+## (fuzz_rr_file), FUZZ_SECONDS/2 each (fuzz/README.md). New corpus entries and crash artifacts
+## go to build-fuzz/, never into the repository; any finding fails.
 ## FUZZ_SEED=N fixes libFuzzer's random seed (0 = a new one each run); CI uses 1, so a CI run
 ## replays the same mutation sequence from the committed corpus instead of a new random one.
 FUZZ_SECONDS ?= 60
 FUZZ_SEED ?= 0
 FUZZ_DIR := build-fuzz/fuzz-run
+# Seconds per target: half of FUZZ_SECONDS, at least 1 (libFuzzer's 0 would mean no limit).
+FUZZ_TARGET_SECONDS = $(shell s=$$(( $(FUZZ_SECONDS) / 2 )); [ $$s -ge 1 ] || s=1; echo $$s)
+FUZZ_FLAGS = -max_total_time=$(FUZZ_TARGET_SECONDS) -seed=$(FUZZ_SEED) -timeout=10 \
+  -max_len=16384 -print_final_stats=1
 fuzz: deps
 	cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=Fuzz -DCMAKE_CXX_FLAGS_FUZZ="-O1 -g" \
 	  -DCMAKE_CXX_COMPILER=/usr/bin/clang++ -DAFSIM_FUZZ=ON -DAFSIM_BUILD_TESTS=OFF \
 	  -DAFSIM_BUILD_BENCH=OFF
-	cmake --build build-fuzz -j $(JOBS) --target fuzz_config
-	mkdir -p $(FUZZ_DIR)/corpus $(FUZZ_DIR)/artifacts
+	cmake --build build-fuzz -j $(JOBS) --target fuzz_config fuzz_rr_file
+	mkdir -p $(FUZZ_DIR)/corpus $(FUZZ_DIR)/rr_file-corpus $(FUZZ_DIR)/artifacts
 	cp -L fuzz/corpus/config/* $(FUZZ_DIR)/corpus/
+	cp -L fuzz/corpus/rr_file/* $(FUZZ_DIR)/rr_file-corpus/
 	UBSAN_OPTIONS=print_stacktrace=1 build-fuzz/fuzz/fuzz_config $(FUZZ_DIR)/corpus \
-	  -dict=fuzz/config.dict -max_total_time=$(FUZZ_SECONDS) -seed=$(FUZZ_SEED) -timeout=10 -max_len=16384 \
-	  -print_final_stats=1 -artifact_prefix=$(FUZZ_DIR)/artifacts/ \
-	  || { echo "make fuzz: FINDING, input in $(FUZZ_DIR)/artifacts/ (see fuzz/README.md)"; exit 1; }
+	  -dict=fuzz/config.dict $(FUZZ_FLAGS) -artifact_prefix=$(FUZZ_DIR)/artifacts/ \
+	  || { echo "make fuzz: FINDING in fuzz_config, input in $(FUZZ_DIR)/artifacts/ (see fuzz/README.md)"; exit 1; }
+	UBSAN_OPTIONS=print_stacktrace=1 build-fuzz/fuzz/fuzz_rr_file $(FUZZ_DIR)/rr_file-corpus \
+	  -dict=fuzz/rr_file.dict $(FUZZ_FLAGS) -artifact_prefix=$(FUZZ_DIR)/artifacts/rr_file- \
+	  || { echo "make fuzz: FINDING in fuzz_rr_file, input in $(FUZZ_DIR)/artifacts/rr_file-* (see fuzz/README.md)"; exit 1; }
 
 ## Whole-run benchmark against the tight-tolerance and RK4 baselines (see BENCHMARKS.md).
 bench: build

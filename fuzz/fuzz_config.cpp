@@ -14,12 +14,15 @@
 // ConfigError is the expected outcome of bad input and is ignored. Anything else (another
 // exception, a crash, a sanitizer report, a leak) is a finding. An accepted config must also
 // survive the documented round trip: parameters_to_toml(p) loads back to the same document.
+// No file is read: a recorded rhythm's rhythm.rr_file (any path) reads kFuzzRrFile (the RR
+// parser has its own target, fuzz_rr_file.cpp).
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -30,6 +33,9 @@
 namespace {
 
 constexpr std::string_view kSetMarker = "--set";
+constexpr const char* kFuzzRrFile = "# RR intervals [s]\n0.8\n0.65\n1.05\n";
+
+std::string read_fuzz_rr_file(const std::filesystem::path&) { return kFuzzRrFile; }
 
 /// Splits `input` at the first line equal to kSetMarker: the config text before it, and the
 /// lines after it as overrides (a final newline does not add an empty override).
@@ -136,6 +142,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string_view input(reinterpret_cast<const char*>(data), size);
   std::string_view config;
   afsim::ConfigRequest request;
+  request.read_rr_file = read_fuzz_rr_file;
   split_input(input, config, request.overrides);
   // Inputs that would only reproduce the known toml++ undefined behaviour are skipped.
   if (hits_toml_whitespace_bug(config)) return 0;
@@ -159,8 +166,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 
   const std::string dump = afsim::parameters_to_toml(p);
   try {
-    const std::string again =
-        afsim::parameters_to_toml(afsim::load_parameters_from_text(dump, "dump.toml"));
+    afsim::ConfigRequest again_request;
+    again_request.read_rr_file = read_fuzz_rr_file;
+    const std::string again = afsim::parameters_to_toml(
+        afsim::load_parameters_from_text(dump, "dump.toml", again_request));
     if (again != dump) fail("parameters_to_toml round trip changed the document", dump);
   } catch (const afsim::ConfigError& e) {
     fail("parameters_to_toml output is rejected by the loader",
