@@ -28,6 +28,16 @@ double compare(const Circulation& c, double t, State y, const BeatDrive& drive,
   std::vector<double> rowmax(n, 0.0);
   std::vector<double> fd(n * n);
   for (std::size_t j = 0; j < n; ++j) {
+    // A held leaflet's angle is a constant of the mode: its column is zero by definition
+    // (Circulation::jacobian), whatever the flows' dependence on it.
+    bool held_column = false;
+    for (std::size_t k = 0; k < kValveCount; ++k)
+      held_column = held_column || ((j == state::theta_mi + k || j == state::omega_mi + k) &&
+                                    lf[k] != LeafletState::free);
+    if (held_column) {
+      for (std::size_t i = 0; i < n; ++i) fd[i * n + j] = 0.0;
+      continue;
+    }
     const double h = 1e-6 * std::fmax(1.0, std::fabs(y[j]));
     State yp = y, ym = y, fp{}, fm{};
     yp[j] += h;

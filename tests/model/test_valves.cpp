@@ -227,7 +227,9 @@ TEST(ValveUnit, IdealOrificeHasNoBackflowAndNoAngleDependence) {
 
 // Tolerance of the angle bounds (the brief): the solver resets theta to the stop exactly on
 // arrival; between events theta overshoots a stop by at most the root-location error.
-constexpr double kAngleTolerance_rad = 1e-9;
+// A free leaflet may pass a stop by the impact tolerance before the impact is counted
+// (LeafletStops: solver.atol x state_scale.angle_rad), plus round-off.
+constexpr double kAngleRoundOff_rad = 1e-9;
 constexpr double kTraceDt_s = 5e-4;
 constexpr const char* kValveNames[] = {"mitral", "aortic", "tricuspid", "pulmonary"};
 
@@ -255,7 +257,8 @@ class ValveChecker final : public TraceSink {
       const double om = y[state::omega_mi + k];
       max_theta_[k] = std::max(max_theta_[k], th);
       max_dP_[k] = std::max(max_dP_[k], d.dP[k]);
-      if (th < v.theta_min_rad - kAngleTolerance_rad || th > v.theta_max_rad + kAngleTolerance_rad)
+      const double past_stop = integ_.impact_tolerance_rad() + kAngleRoundOff_rad;
+      if (th < v.theta_min_rad - past_stop || th > v.theta_max_rad + past_stop)
         fail(k, t_s, "angle outside [theta_min, theta_max]: theta = " + std::to_string(th));
 
       if (leaflets[k] == LeafletState::at_min || leaflets[k] == LeafletState::at_max) {

@@ -20,6 +20,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -50,6 +51,9 @@ struct Case {
   std::vector<std::string> overrides;
 };
 
+// CTest lists a parameterised test with its parameter: the case's name, not its bytes.
+void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
+
 std::vector<Case> load_cases() {
   const toml::table t = toml::parse_file((kDataDir / "cases.toml").string());
   std::vector<Case> cases;
@@ -73,10 +77,15 @@ struct Method {
   std::vector<std::string> overrides;
 };
 std::vector<Method> methods() {
-  return {{"cvodes", {"solver.method = \"cvodes\""}},
-          {"rodas4", {"solver.method = \"rodas4\""}},
-          {"rodas5p", {"solver.method = \"rodas5p\""}},
-          {"dopri5", {"solver.method = \"dopri5\""}}};
+  // Each at the tolerances it is validated at: rodas4 at the preset's, CVODES (the reference)
+  // and the others at rtol 1e-5, atol 3e-6 (docs/model-choices.md, "Integration method").
+  const std::vector<std::string> tight = {"solver.rtol = 1e-5", "solver.atol = 3e-6"};
+  auto with = [&](const char* method, bool tighten) {
+    std::vector<std::string> o = {std::string("solver.method = \"") + method + "\""};
+    if (tighten) o.insert(o.end(), tight.begin(), tight.end());
+    return Method{method, o};
+  };
+  return {with("cvodes", true), with("rodas4", false), with("rodas5p", true), with("dopri5", true)};
 }
 
 class TraceRecorder final : public TraceSink {

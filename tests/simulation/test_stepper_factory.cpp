@@ -40,7 +40,9 @@ class CountingStepper final : public Stepper {
 
 Parameters short_run() {
   ConfigRequest req;
-  req.overrides = {"simulation.beats = 3", "simulation.transient_beats = 1"};
+  // CVODES explicitly: the test wraps a CvodesStepper and compares with the plain run.
+  req.overrides = {"simulation.beats = 3", "simulation.transient_beats = 1",
+                   "solver.method = \"cvodes\"", "solver.rtol = 1e-5", "solver.atol = 3e-6"};
   return load_parameters(req);
 }
 

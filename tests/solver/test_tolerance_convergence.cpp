@@ -84,17 +84,19 @@ TEST(ToleranceConvergence, HalvingTolerancesChangesEveryMeanIndexByLessThan0_1Pe
 }
 
 TEST(ToleranceConvergence, CriterionDetectsAnUnconvergedSolution) {
-  // The 0.1 % comparison is not vacuous: with tolerances 1000x looser than the presets'
-  // (1e-2) at least one index moves by more than 0.1 % against the preset run (measured:
-  // ~1.6 %; at 100x looser ~0.2-1 %, too close to the bound to be a robust check).
+  // The 0.1 % comparison is not vacuous: with tolerances 30x looser than the presets'
+  // (rodas4 at 3e-3) at least one index moves by more than 0.1 % against the preset run
+  // (measured: 2.6 %). Session 2 used 1000x with CVODES at 1e-5 (~1.6 %); the
+  // preset's rodas4 tolerance is 1e-4 and rtol above 1e-2 is refused.
+  constexpr double kLooser = 30.0;
   const Parameters base = preset_parameters();
   const RunSummary ref = run_simulation(af75(base.solver.rtol, base.solver.atol));
   const RunSummary loose =
-      run_simulation(af75(1000.0 * base.solver.rtol, 1000.0 * base.solver.atol));
+      run_simulation(af75(kLooser * base.solver.rtol, kLooser * base.solver.atol));
   double worst = 0;
   for (std::size_t i = 0; i < kIndexCount; ++i)
     worst = std::fmax(worst, relative_change(loose.indexes[i].mean, ref.indexes[i].mean));
-  std::printf("  rtol x1000: largest relative change %.2e\n", worst);
+  std::printf("  rtol x%g: largest relative change %.2e\n", kLooser, worst);
   EXPECT_GT(worst, kMaxRelativeChange);
 }
 

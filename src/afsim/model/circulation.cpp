@@ -154,15 +154,20 @@ void Circulation::jacobian(double t_s, const double* y, double* J, const BeatDri
   const std::array<double, kValveCount> Q = {d.Q_mi, d.Q_ao, d.Q_ti, d.Q_po};
   for (std::size_t k = 0; k < kValveCount; ++k) {
     const Valve& v = valves_[k];
+    // A held leaflet's theta and omega are constants of the mode: their rows are zero (the
+    // derivatives are), and so are their columns. The columns multiply a zero update, so this
+    // is the same linearisation; with them a linear solver that pivots would mix the flows'
+    // dQ/dtheta into the held angle and move it off its stop by round-off.
+    const bool moving = !v.ideal && leaflets[k] == LeafletState::free;
     const double theta = y[s::theta_mi + k];
     const Valve::FlowSlopes q = v.flow_slopes(theta, d.dP[k]);
     const auto& [up, down] = ports[k];
     for (const auto& [row, w] : uses[k]) {
       at(row, up.state) += w * q.dQ_ddP * up.slope;
       at(row, down.state) -= w * q.dQ_ddP * down.slope;
-      if (!v.ideal) at(row, s::theta_mi + k) += w * q.dQ_dtheta;
+      if (moving) at(row, s::theta_mi + k) += w * q.dQ_dtheta;
     }
-    if (v.ideal || leaflets[k] != LeafletState::free) continue;
+    if (!moving) continue;
     const Valve::AccelerationSlopes a = v.acceleration_slopes(theta, d.dP[k], Q[k], q);
     at(s::theta_mi + k, s::omega_mi + k) = 1.0;
     at(s::omega_mi + k, up.state) += a.da_ddP * up.slope;

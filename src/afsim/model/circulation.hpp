@@ -109,7 +109,8 @@ class Circulation {
   void derivatives(double t_s, const double* y, double* dydt, const BeatDrive& drive,
                    const std::array<LeafletState, kValveCount>& leaflets,
                    Derived* d = nullptr) const;
-  /// Analytic Jacobian J[i * kStateCount + j] = d(dy_i/dt)/dy_j (row-major), same inputs.
+  /// Analytic Jacobian J[i * kStateCount + j] = d(dy_i/dt)/dy_j (row-major), same inputs. The
+  /// rows and columns of a held leaflet's theta and omega are zero (constants of the mode).
   void jacobian(double t_s, const double* y, double* J, const BeatDrive& drive,
                 const std::array<LeafletState, kValveCount>& leaflets) const;
   /// df/dt at fixed y (for Rosenbrock methods). t enters only through the chamber pressures,

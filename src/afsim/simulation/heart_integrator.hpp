@@ -94,6 +94,8 @@ class HeartIntegrator {
   double time_s() const { return t_; }
   const Circulation& circulation() const { return problem_.circulation; }
   const LeafletModes& leaflets() const { return problem_.modes; }
+  /// How far past a stop a free leaflet may go before its impact is counted (LeafletStops).
+  double impact_tolerance_rad() const { return problem_.impact_tolerance_rad; }
   SolverStatistics statistics() const;
   std::string method_name() const { return stepper_->method_name(); }
 

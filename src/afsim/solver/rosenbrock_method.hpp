@@ -333,7 +333,9 @@ class RosenbrockStepper {
     for (std::size_t k = 0; k < N; ++k) {
       double inner = q_[kDense - 1][k];
       for (std::size_t r = kDense - 1; r-- > 0;) inner = q_[r][k] + s * inner;
-      y_out[k] = (1.0 - s) * y0_[k] + s * (y_[k] + (1.0 - s) * inner);
+      // = (1 - s) y0 + s (y1 + (1 - s) inner), written so that a component that did not move
+      // (y1 == y0, inner == 0: a held leaflet) is returned exactly.
+      y_out[k] = y0_[k] + s * ((y_[k] - y0_[k]) + (1.0 - s) * inner);
     }
   }
 
