@@ -223,7 +223,7 @@ TEST(FrozenReferences, EveryReferenceCaseIsStillACase) {
   }
 }
 
-// Different methods at the preset tolerances agree with CVODES (the reference method) to what
+// Different methods at their tolerances agree with CVODES (the reference method) to what
 // the tolerances allow, not to 1e-9. The frozen references of each method are compared with
 // each other (each run already matches its own reference to 1e-9 above). Bounds per method:
 // the worst relative difference measured over all cases (printed by this test), with margin.
@@ -232,12 +232,14 @@ struct CrossBound {
   double mean_relative;
   double sd_relative;
 };
-// Measured (2026-12-16, preset tolerances rtol 1e-5, atol 3e-6): worst mean / SD difference
-//   rodas4  4.4e-4 / 4.9e-2   rodas5p 1.4e-3 / 5.3e-2   dopri5 4.5e-3 / 8.4e-2
-// all at P_lves or SW of the ideal-valve, flow-closure or 130 bpm cases (an end-systole on the
-// zero of dP_ao is the instant most sensitive to the solution's error).
+// Measured (2026-12-16): worst mean / SD difference over the 15 cases, 20 beats each
+//   rodas4 (1e-4)     3.5e-3 / 5.9e-2  (P_lves with ideal valves, flow closure; the dynamic-
+//                                       valve cases <= 1.1e-3, SW at 130 bpm)
+//   rodas5p (1e-5)    1.4e-3 / 5.3e-2   dopri5 (1e-5) 4.6e-3 / 4.1e-2
+// (an end-systole on the zero of dP_ao with ideal valves is the instant most sensitive to the
+// solution's error: docs/model-choices.md, "Integration method").
 constexpr CrossBound kCrossBounds[] = {
-    {"rodas4", 1e-3, 1e-1},
+    {"rodas4", 5e-3, 1e-1},
     {"rodas5p", 3e-3, 1e-1},
     {"dopri5", 1e-2, 2e-1},
 };
