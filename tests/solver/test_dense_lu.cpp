@@ -58,6 +58,105 @@ TEST(DenseLu, RandomSparseSystemsHaveSmallResiduals) {
   }
 }
 
+/// The dense column-oriented algorithm DenseLu replays sparsely (dense_lu.hpp before the
+/// replay, verbatim): the reference for the bit-for-bit comparison below.
+template <std::size_t N>
+struct ReferenceDenseLu {
+  std::array<std::size_t, N> pivot{};
+  std::size_t factor(double* a) {
+    for (std::size_t k = 0; k < N; ++k) {
+      double* col_k = a + k * N;
+      std::size_t p = k;
+      double best = std::fabs(col_k[k]);
+      for (std::size_t i = k + 1; i < N; ++i) {
+        const double v = std::fabs(col_k[i]);
+        if (v > best) best = v, p = i;
+      }
+      pivot[k] = p;
+      if (best == 0.0) return k + 1;
+      if (p != k)
+        for (std::size_t j = 0; j < N; ++j) std::swap(a[j * N + k], a[j * N + p]);
+      const double inv = 1.0 / col_k[k];
+      for (std::size_t i = k + 1; i < N; ++i) col_k[i] *= inv;
+      for (std::size_t j = k + 1; j < N; ++j) {
+        double* col_j = a + j * N;
+        const double ukj = col_j[k];
+        if (ukj == 0.0) continue;
+        for (std::size_t i = k + 1; i < N; ++i) col_j[i] -= col_k[i] * ukj;
+      }
+    }
+    return 0;
+  }
+  void solve(const double* a, double* b) const {
+    for (std::size_t k = 0; k < N; ++k)
+      if (pivot[k] != k) std::swap(b[k], b[pivot[k]]);
+    for (std::size_t k = 0; k < N; ++k) {
+      const double bk = b[k];
+      if (bk == 0.0) continue;
+      const double* col_k = a + k * N;
+      for (std::size_t i = k + 1; i < N; ++i) b[i] -= col_k[i] * bk;
+    }
+    for (std::size_t k = N; k-- > 0;) {
+      const double* col_k = a + k * N;
+      b[k] /= col_k[k];
+      const double bk = b[k];
+      if (bk == 0.0) continue;
+      for (std::size_t i = 0; i < k; ++i) b[i] -= col_k[i] * bk;
+    }
+  }
+};
+
+TEST(DenseLu, ReplayedFactorisationsAreBitIdenticalToTheDenseAlgorithm) {
+  // One DenseLu object through a sequence of matrices as an integrator sees them: a fixed
+  // sparse pattern with changing values and a weak diagonal (the partial pivot moves between
+  // rows, so replays fall back mid-way), entries switched off and on (pattern inside, then
+  // outside the analysed one), and singular matrices in between.
+  constexpr std::size_t N = kStateCount;
+  std::mt19937_64 rng(2024);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::bernoulli_distribution nonzero(0.12), drop(0.1), singular(0.05);
+  std::array<bool, N * N> base{};
+  for (std::size_t e = 0; e < N * N; ++e) base[e] = nonzero(rng);
+  DenseLu<N> lu;
+  int swapped = 0, singular_seen = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    if (trial % 100 == 99)  // a new pattern now and then
+      for (std::size_t e = 0; e < N * N; ++e) base[e] = nonzero(rng);
+    const double diag = (trial % 3 == 0) ? 0.05 : 2.0;
+    std::array<double, N * N> a{};
+    for (std::size_t j = 0; j < N; ++j)
+      for (std::size_t i = 0; i < N; ++i) {
+        const bool on = base[j * N + i] && !drop(rng);
+        a[j * N + i] = (i == j ? diag * (1.0 + u(rng)) : 0.0) + (on ? 3 * u(rng) : 0.0);
+      }
+    if (singular(rng)) {  // a zero row
+      const std::size_t r = static_cast<std::size_t>(trial) % N;
+      for (std::size_t j = 0; j < N; ++j) a[j * N + r] = 0.0;
+    }
+    std::array<double, N*N> ours = a, ref = a;
+    ReferenceDenseLu<N> reference;
+    const std::size_t status = lu.factor(ours.data());
+    ASSERT_EQ(status, reference.factor(ref.data())) << trial;
+    if (status != 0) {
+      ++singular_seen;
+      continue;
+    }
+    ASSERT_EQ(lu.pivot, reference.pivot) << trial;
+    for (std::size_t k = 0; k < N; ++k) swapped += reference.pivot[k] != k;
+    for (std::size_t e = 0; e < N * N; ++e) ASSERT_EQ(ours[e], ref[e]) << trial << " " << e;
+    for (int rhs = 0; rhs < 3; ++rhs) {
+      std::array<double, N> x{};
+      for (auto& v : x) v = (rhs == 2 && u(rng) > 0) ? 0.0 : u(rng);  // zeros in b too
+      std::array<double, N> y = x;
+      lu.solve(ours.data(), x.data());
+      reference.solve(ref.data(), y.data());
+      for (std::size_t i = 0; i < N; ++i) ASSERT_EQ(x[i], y[i]) << trial << " " << i;
+    }
+  }
+  EXPECT_GT(swapped, 100);  // the sequence exercised pivoting
+  EXPECT_GT(singular_seen, 5);
+}
+
 TEST(FixedSizeLinearSolver, MatchesSundialsDenseSolver) {
   constexpr auto N = static_cast<sunindextype>(kStateCount);
   SUNContext ctx = nullptr;
