@@ -73,7 +73,7 @@ Derived Circulation::derived(double t_s, const double* y, const BeatDrive& drive
       d.accel[k] = 0.0;
       continue;
     }
-    const LeafletAngle th = LeafletAngle::of(y[s::theta_mi + k]);
+    const LeafletAngle th = valves_[k].angle(y[s::theta_mi + k]);
     Q[k] = valves_[k].flow_ml_per_s(th, d.dP[k]);
     d.accel[k] = valves_[k].acceleration(th, y[s::omega_mi + k], d.dP[k], Q[k]);
   }
@@ -160,7 +160,8 @@ void Circulation::jacobian(double t_s, const double* y, double* J, const BeatDri
     // dQ/dtheta into the held angle and move it off its stop by round-off.
     const bool moving = !v.ideal && leaflets[k] == LeafletState::free;
     const double theta = y[s::theta_mi + k];
-    const Valve::FlowSlopes q = v.flow_slopes(theta, d.dP[k]);
+    const LeafletAngle th = v.angle(theta);
+    const Valve::FlowSlopes q = v.flow_slopes(th, d.dP[k]);
     const auto& [up, down] = ports[k];
     for (const auto& [row, w] : uses[k]) {
       at(row, up.state) += w * q.dQ_ddP * up.slope;
@@ -168,7 +169,7 @@ void Circulation::jacobian(double t_s, const double* y, double* J, const BeatDri
       if (moving) at(row, s::theta_mi + k) += w * q.dQ_dtheta;
     }
     if (!moving) continue;
-    const Valve::AccelerationSlopes a = v.acceleration_slopes(theta, d.dP[k], Q[k], q);
+    const Valve::AccelerationSlopes a = v.acceleration_slopes(theta, th, d.dP[k], Q[k], q);
     at(s::theta_mi + k, s::omega_mi + k) = 1.0;
     at(s::omega_mi + k, up.state) += a.da_ddP * up.slope;
     at(s::omega_mi + k, down.state) -= a.da_ddP * down.slope;
@@ -208,17 +209,23 @@ void Circulation::time_derivative(double t_s, const double* y, double* dfdt, con
                                   const std::array<LeafletState, kValveCount>& leaflets) const {
   namespace s = state;
   constexpr std::size_t n = kStateCount;
-  std::array<double, n * n> J;
-  jacobian(t_s, y, J.data(), drive, leaflets);
   const auto [ev, ea, lv] = activations(t_s, drive);
   const std::array<std::pair<const Chamber*, const Activation*>, 4> chambers = {
       {{&la_, &ea}, {&lv, &ev}, {&ra_, &ea}, {&rv_, &ev}}};
   constexpr std::array<std::size_t, 4> volume = {s::V_la, s::V_lv, s::V_ra, s::V_rv};
   std::fill(dfdt, dfdt + n, 0.0);
+  auto contributes = [&](std::size_t c) {
+    return chambers[c].second->de_dt_per_s != 0.0 && chambers[c].first->E_active_mmHg_per_ml != 0.0;
+  };
+  // No chamber's elastance changes (diastole of a rhythm without atrial contraction): df/dt = 0
+  // without the Jacobian.
+  if (!(contributes(0) || contributes(1) || contributes(2) || contributes(3))) return;
+  std::array<double, n * n> J;
+  jacobian(t_s, y, J.data(), drive, leaflets);
   for (std::size_t c = 0; c < 4; ++c) {
     const Chamber& ch = *chambers[c].first;
     const Activation& a = *chambers[c].second;
-    if (a.de_dt_per_s == 0.0 || ch.E_active_mmHg_per_ml == 0.0) continue;
+    if (!contributes(c)) continue;
     const double dP_dt = ch.E_active_mmHg_per_ml * a.de_dt_per_s * (y[volume[c]] - ch.V0_ml);
     const double w = dP_dt / ch.elastance_mmHg_per_ml(a);
     for (std::size_t i = 0; i < n; ++i) dfdt[i] += J[i * n + volume[c]] * w;

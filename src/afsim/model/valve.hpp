@@ -16,6 +16,7 @@
 // replaced by the odd cubic sqrt(delta) (5u - u^3)/4, u = dP/delta, which matches the
 // value and slope at |dP| = delta. Flow changes only where |dP| < delta (1e-3 mmHg by
 // default); tests/model check that the indexes do not depend on delta.
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <numbers>
@@ -33,6 +34,22 @@ struct LeafletAngle {
   static LeafletAngle of(double theta_rad) { return {std::cos(theta_rad), std::sin(theta_rad)}; }
 };
 
+/// LeafletAngle::of at two fixed angles (a valve's stops, where a held leaflet sits for much
+/// of the cycle, exactly), computed once: the same numbers without the cos/sin call.
+struct StopAngles {
+  std::array<double, 2> theta_rad{};
+  std::array<LeafletAngle, 2> angle{};
+  static StopAngles of(double theta_a_rad, double theta_b_rad) {
+    return {{theta_a_rad, theta_b_rad},
+            {LeafletAngle::of(theta_a_rad), LeafletAngle::of(theta_b_rad)}};
+  }
+  LeafletAngle operator()(double theta) const {
+    if (theta == theta_rad[0]) return angle[0];
+    if (theta == theta_rad[1]) return angle[1];
+    return LeafletAngle::of(theta);
+  }
+};
+
 struct Valve {
   double CQ = 0, Kp = 0, Kf = 0, Kb = 0, Kv = 0;
   double theta_min_rad = 0, theta_max_rad = 0;
@@ -40,6 +57,10 @@ struct Valve {
   bool ideal = false;
   double delta_mmHg = 0;  ///< regularisation half-width of sqrt near dP = 0
   double sqrt_delta = 0;
+  StopAngles stops;  ///< cos and sin at theta_min and theta_max
+
+  /// LeafletAngle::of(theta_rad), without the cos/sin call at a stop.
+  LeafletAngle angle(double theta_rad) const { return stops(theta_rad); }
 
   static Valve from(const ValveParameters& p, ValveModel model, double delta_mmHg) {
     constexpr double deg = std::numbers::pi / 180.0;
@@ -56,6 +77,7 @@ struct Valve {
     v.ideal = model == ValveModel::ideal;
     v.delta_mmHg = delta_mmHg;
     v.sqrt_delta = std::sqrt(delta_mmHg);
+    v.stops = StopAngles::of(v.theta_min_rad, v.theta_max_rad);
     return v;
   }
 
@@ -83,7 +105,10 @@ struct Valve {
 
   /// d AR / d theta.
   double area_ratio_slope(double theta_rad) const {
-    return 2.0 * (1.0 - std::cos(theta_rad)) * std::sin(theta_rad) * inv_ar_norm;
+    return area_ratio_slope(LeafletAngle::of(theta_rad));
+  }
+  double area_ratio_slope(const LeafletAngle& a) const {
+    return 2.0 * (1.0 - a.cos) * a.sin * inv_ar_norm;
   }
 
   /// Partial derivatives of the flow: dQ/d(dP) and dQ/dtheta.
@@ -92,9 +117,12 @@ struct Valve {
     double dQ_dtheta = 0;
   };
   FlowSlopes flow_slopes(double theta_rad, double dP_mmHg) const {
+    return flow_slopes(LeafletAngle::of(theta_rad), dP_mmHg);
+  }
+  FlowSlopes flow_slopes(const LeafletAngle& th, double dP_mmHg) const {
     if (ideal) return {dP_mmHg > 0 ? CQ * signed_sqrt_slope(dP_mmHg) : 0.0, 0.0};
-    return {CQ * area_ratio(theta_rad) * signed_sqrt_slope(dP_mmHg),
-            CQ * area_ratio_slope(theta_rad) * signed_sqrt(dP_mmHg)};
+    return {CQ * area_ratio(th) * signed_sqrt_slope(dP_mmHg),
+            CQ * area_ratio_slope(th) * signed_sqrt(dP_mmHg)};
   }
 
   /// Partial derivatives of the free-leaflet acceleration with respect to dP, theta and omega,
@@ -104,7 +132,12 @@ struct Valve {
   };
   AccelerationSlopes acceleration_slopes(double theta_rad, double dP_mmHg, double Q_ml_per_s,
                                          const FlowSlopes& q) const {
-    const double c = std::cos(theta_rad), sn = std::sin(theta_rad);
+    return acceleration_slopes(theta_rad, LeafletAngle::of(theta_rad), dP_mmHg, Q_ml_per_s, q);
+  }
+  /// The same with th = LeafletAngle::of(theta_rad) given.
+  AccelerationSlopes acceleration_slopes(double theta_rad, const LeafletAngle& th, double dP_mmHg,
+                                         double Q_ml_per_s, const FlowSlopes& q) const {
+    const double c = th.cos, sn = th.sin;
     AccelerationSlopes a;
     a.da_domega = -Kf;
     a.da_ddP = Kp * c + Kb * c * q.dQ_ddP;
