@@ -80,17 +80,17 @@ class OneStepStepper final : public Stepper {
       const double t1 = method_.t();
       const bool to_end = t_out_s >= t1;
       const double t_hi = to_end ? t1 : t_out_s;
-      std::array<double, N> y_hi;
+      std::array<double, N> y_hi{};
       if (to_end)
         std::copy(method_.y(), method_.y() + N, y_hi.begin());
       else
         method_.dense(t_hi, y_hi.data());
-      std::array<double, M> g_hi;
+      std::array<double, M> g_hi{};
       problem_.events(t_hi, y_hi.data(), g_hi.data());
       ++statistics_.root_function_evaluations;
       if (changes_sign(g_hi)) {
         const auto r = search_.find(t_, g_, t_hi, g_hi, [this](double t, std::array<double, M>& g) {
-          std::array<double, N> y;
+          std::array<double, N> y{};
           method_.dense(t, y.data());
           problem_.events(t, y.data(), g.data());
         });
@@ -172,9 +172,9 @@ class OneStepStepper final : public Stepper {
     const double h = b - a;
     for (std::size_t p = 0; p < 3; ++p) {
       const double t = a + nodes[p] * h;
-      std::array<double, N> y;
+      std::array<double, N> y{};
       method_.dense(t, y.data());
-      std::array<double, Q> q;
+      std::array<double, Q> q{};
       problem_.integrands(t, y.data(), q.data());
       for (std::size_t i = 0; i < Q; ++i) integrals_[i] += weights[p] * h * q[i];
     }
