@@ -64,6 +64,9 @@
 #include <cstddef>
 #include <cstdint>
 #include <type_traits>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "afsim/solver/dense_lu.hpp"
 #include "afsim/solver/one_step_method.hpp"
@@ -174,9 +177,28 @@ class DenseLuNewtonMatrix {
  public:
   /// Forms diag I - J (J row-major) and factors it; false if a pivot is zero.
   bool factor(const double* jacobian_rowmajor, double diag) {
-    for (std::size_t j = 0; j < N; ++j)
-      for (std::size_t i = 0; i < N; ++i)
-        a_[j * N + i] = (i == j ? diag : 0.0) - jacobian_rowmajor[i * N + j];
+    const double* J = jacobian_rowmajor;
+    std::size_t i = 0;
+#if defined(__SSE2__)
+    // The transpose in 2 x 2 blocks: rows i, i + 1 of J, columns j, j + 1, into columns j,
+    // j + 1 of a_, rows i, i + 1 (0 - x as in the scalar loop, so the zeros keep their sign).
+    const __m128d zero = _mm_setzero_pd();
+    for (; i + 2 <= N; i += 2) {
+      std::size_t j = 0;
+      for (; j + 2 <= N; j += 2) {
+        const __m128d r0 = _mm_loadu_pd(J + i * N + j), r1 = _mm_loadu_pd(J + (i + 1) * N + j);
+        _mm_storeu_pd(a_.data() + j * N + i, _mm_sub_pd(zero, _mm_unpacklo_pd(r0, r1)));
+        _mm_storeu_pd(a_.data() + (j + 1) * N + i, _mm_sub_pd(zero, _mm_unpackhi_pd(r0, r1)));
+      }
+      for (; j < N; ++j) {
+        a_[j * N + i] = 0.0 - J[i * N + j];
+        a_[j * N + i + 1] = 0.0 - J[(i + 1) * N + j];
+      }
+    }
+#endif
+    for (; i < N; ++i)
+      for (std::size_t j = 0; j < N; ++j) a_[j * N + i] = 0.0 - J[i * N + j];
+    for (std::size_t k = 0; k < N; ++k) a_[k * N + k] = diag - J[k * N + k];
     return lu_.factor(a_.data()) == 0;
   }
   /// b <- (diag I - J)^-1 b.
@@ -257,8 +279,7 @@ class RosenbrockStepper {
     sys.jacobian(t_, y_.data(), jac_.data());
     ++counters_.jacobian_evaluations;
     sys.time_derivative(t_, y_.data(), ft_.data());
-    if (!all_finite(f0_.data(), N) || !all_finite(jac_.data(), N * N) || !all_finite(ft_.data(), N))
-      return StepStatus::non_finite;
+    if (!all_finite(f0_) || !all_finite(jac_) || !all_finite(ft_)) return StepStatus::non_finite;
 
     double h =
         h_ > 0 ? h_
@@ -286,7 +307,7 @@ class RosenbrockStepper {
         continue;
       }
       const double err = attempt(sys, h_step);
-      const bool finite = std::isfinite(err) && all_finite(y_new_.data(), N);
+      const bool finite = std::isfinite(err) && all_finite(y_new_);
       constexpr double q = 1.0 / (kTab.embedded_order + 1);
       double fac = finite ? std::clamp(std::pow(err, q) / kSafety, kFacMin, kFacMax) : kFacMax;
       double h_new = h_step / fac;
@@ -346,10 +367,15 @@ class RosenbrockStepper {
   const double* error_estimate() const { return u_[kStages - 1].data(); }
 
  private:
-  static bool all_finite(const double* v, std::size_t n) {
-    double sum = 0;  // NaN or inf in any entry makes the sum non-finite
-    for (std::size_t i = 0; i < n; ++i) sum += v[i] * 0.0;
-    return sum == 0.0;
+  template <std::size_t M>
+  static bool all_finite(const std::array<double, M>& v) {
+    // v * 0 is 0 for finite v and NaN otherwise; four independent sums (any order gives the
+    // same answer) let the loop run at the machine's width instead of one add latency apart.
+    std::array<double, 4> sum{};
+    for (std::size_t i = 0; i + 4 <= M; i += 4)
+      for (std::size_t l = 0; l < 4; ++l) sum[l] += v[i + l] * 0.0;
+    for (std::size_t i = M - M % 4; i < M; ++i) sum[0] += v[i] * 0.0;
+    return (sum[0] + sum[1]) + (sum[2] + sum[3]) == 0.0;
   }
 
   /// One attempt with the factored matrix: the stages U_i, y_new_ = y1, returns the error norm.
