@@ -18,21 +18,7 @@
 #include <vector>
 
 #include "afsim/solver/explicit_rk_method.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}
-
-#if !defined(__SANITIZE_ADDRESS__)
-#define AFSIM_COUNT_ALLOCATIONS 1
-[[gnu::noinline]] void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-[[gnu::noinline]] void operator delete(void* p) noexcept { std::free(p); }
-[[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-#endif
+#include "support/allocation_counter.hpp"
 
 namespace afsim {
 namespace {
@@ -642,14 +628,14 @@ TEST(ExplicitRkStepper, StepsDoNotAllocate) {
   Arenstorf sys;
   st.reset(0.0, Arenstorf::y0.data());
   std::array<double, 4> yd{};
-  const long before = g_allocations.load();
+  const long before = testing_support::allocation_count();
   while (below_step_cap(st) && st.t() < 1.0) {
     ASSERT_EQ(st.step(sys, 1.0), StepStatus::accepted);
     st.dense(0.5 * (st.t() + st.t_previous()), yd.data());
   }
   st.reset(st.t(), yd.data());
   ASSERT_EQ(st.step(sys, 2.0), StepStatus::accepted);
-  EXPECT_EQ(g_allocations.load(), before);
+  EXPECT_EQ(testing_support::allocation_count(), before);
 }
 
 // ---- Tsitouras 5(4) on the same stepper ----

@@ -13,26 +13,7 @@
 #include "afsim/rhythm/beat_schedule.hpp"
 #include "afsim/rhythm/rr_generator.hpp"
 #include "afsim/simulation/heart_integrator.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}
-
-// Under AddressSanitizer the allocator is ASan's, and replacing operator new beside it makes it
-// report mismatched new/free pairs; the count is taken in the normal build only.
-#if !defined(__SANITIZE_ADDRESS__)
-#define AFSIM_COUNT_ALLOCATIONS 1
-
-// Not inlined: GCC would otherwise see free() of what `new` returned and warn
-// (-Wmismatched-new-delete) at every inlined new/delete pair, not knowing both are replaced.
-[[gnu::noinline]] void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-[[gnu::noinline]] void operator delete(void* p) noexcept { std::free(p); }
-[[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-#endif
+#include "support/allocation_counter.hpp"
 
 namespace afsim {
 namespace {
@@ -55,13 +36,13 @@ TEST(NoAllocation, RunBeatDoesNotAllocateAfterWarmUp) {
   std::vector<Beat> beats;
   beats.reserve(30);
   for (int b = 0; b < 30; ++b) beats.push_back(schedule.next());
-  const long before = g_allocations.load();
+  const long before = testing_support::allocation_count();
   ASSERT_GT(before, 0) << "the counting operator new is not in use";
   for (const Beat& beat : beats) {
     done.clear();
     integ.run_beat(beat, done);
   }
-  const long during = g_allocations.load() - before;
+  const long during = testing_support::allocation_count() - before;
   const SolverStatistics s = integ.statistics();
   EXPECT_GT(s.reinitialisations, 30) << "the beats must include solver restarts";
   EXPECT_EQ(during, 0) << "operator new calls while integrating 30 beats";

@@ -27,22 +27,7 @@
 #include <vector>
 
 #include "afsim/solver/rosenbrock_method.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}
-
-// operator new is counted (as in test_no_allocation.cpp), except under AddressSanitizer.
-#if !defined(__SANITIZE_ADDRESS__)
-#define AFSIM_COUNT_ALLOCATIONS 1
-[[gnu::noinline]] void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-[[gnu::noinline]] void operator delete(void* p) noexcept { std::free(p); }
-[[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-#endif
+#include "support/allocation_counter.hpp"
 
 namespace afsim {
 namespace {
@@ -781,7 +766,7 @@ void expect_no_allocation_while_stepping() {
   std::array<double, N> y0{};
   y0.fill(1.0);
   st.reset(0.0, y0.data());
-  const long before = g_allocations.load();
+  const long before = testing_support::allocation_count();
   Eigen::internal::set_is_malloc_allowed(false);
   int steps = 0;
   while (st.t() < 5.0 && steps < 100000) {
@@ -790,14 +775,14 @@ void expect_no_allocation_while_stepping() {
   }
   Eigen::internal::set_is_malloc_allowed(true);
   EXPECT_GT(steps, 10);
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(testing_support::allocation_count() - before, 0);
 }
 
 TEST(RosenbrockStepper, StepDoesNotAllocate) {
 #ifndef AFSIM_COUNT_ALLOCATIONS
   GTEST_SKIP() << "operator new is not replaced under AddressSanitizer";
 #endif
-  ASSERT_GT(g_allocations.load(), 0) << "the counting operator new is not in use";
+  ASSERT_GT(testing_support::allocation_count(), 0) << "the counting operator new is not in use";
   Eigen::internal::set_is_malloc_allowed(false);  // and Eigen's check is live:
   EXPECT_THROW(Eigen::VectorXd(22).setZero(), std::runtime_error);
   Eigen::internal::set_is_malloc_allowed(true);
