@@ -58,8 +58,9 @@ TEST(DenseLu, RandomSparseSystemsHaveSmallResiduals) {
   }
 }
 
-/// The dense column-oriented algorithm DenseLu replays sparsely (dense_lu.hpp before the
-/// replay, verbatim): the reference for the bit-for-bit comparison below.
+/// The dense column-oriented algorithm DenseLu follows sparsely (dense_lu.hpp before the
+/// sparse version, verbatim but for the reciprocal pivot in the back substitution): the
+/// reference for the bit-for-bit comparison below.
 template <std::size_t N>
 struct ReferenceDenseLu {
   std::array<std::size_t, N> pivot{};
@@ -98,7 +99,7 @@ struct ReferenceDenseLu {
     }
     for (std::size_t k = N; k-- > 0;) {
       const double* col_k = a + k * N;
-      b[k] /= col_k[k];
+      b[k] *= 1.0 / col_k[k];  // (the one change: the reciprocal pivot)
       const double bk = b[k];
       if (bk == 0.0) continue;
       for (std::size_t i = 0; i < k; ++i) b[i] -= col_k[i] * bk;
@@ -106,11 +107,10 @@ struct ReferenceDenseLu {
   }
 };
 
-TEST(DenseLu, ReplayedFactorisationsAreBitIdenticalToTheDenseAlgorithm) {
+TEST(DenseLu, SparseFactorisationsAreBitIdenticalToTheDenseAlgorithm) {
   // One DenseLu object through a sequence of matrices as an integrator sees them: a fixed
   // sparse pattern with changing values and a weak diagonal (the partial pivot moves between
-  // rows, so replays fall back mid-way), entries switched off and on (pattern inside, then
-  // outside the analysed one), and singular matrices in between.
+  // rows), entries switched off and on, new patterns now and then, and singular matrices.
   constexpr std::size_t N = kStateCount;
   std::mt19937_64 rng(2024);
   std::uniform_real_distribution<double> u(-1.0, 1.0);

@@ -24,6 +24,9 @@
 // receives its updates in the same order (the back substitution runs each row's dot product
 // over descending columns, the order in which the column-oriented form subtracts). Only the
 // sign of a zero may differ. tests/solver/test_dense_lu.cpp checks this bit for bit.
+// Both back substitutions multiply by the reciprocal of the pivot (kept from the
+// factorisation, where it scales L's column) instead of dividing by it: one rounding apart
+// from the division, and a division's latency less on the solve's critical path.
 #include <array>
 #include <bit>
 #include <cmath>
@@ -77,6 +80,7 @@ struct DenseLu {
           std::swap(row[k], row[p]);
         }
         const double inv = 1.0 / col_k[k];
+        inv_diag_[k] = inv;
         const Mask l_rows = col[k] & below_k;
         const Mask u_cols = row[k] & below_k;
         for (Mask r = l_rows; r != 0; r &= r - 1) col_k[lowest(r)] *= inv;
@@ -125,7 +129,7 @@ struct DenseLu {
           c ^= Mask{1} << j;
           s -= a[j * N + k] * b[j];
         }
-        b[k] = s / a[k * N + k];
+        b[k] = s * inv_diag_[k];
       }
     }
   }
@@ -189,7 +193,7 @@ struct DenseLu {
     }
     for (std::size_t k = N; k-- > 0;) {
       const double* col_k = a + k * N;
-      b[k] /= col_k[k];
+      b[k] *= 1.0 / col_k[k];
       const double bk = b[k];
       if (bk == 0.0) continue;
       for (std::size_t i = 0; i < k; ++i) b[i] -= col_k[i] * bk;
@@ -197,9 +201,10 @@ struct DenseLu {
   }
 
   // After a successful factor(): l_[k] the rows > k of L's column k, u_[k] the columns > k
-  // of U's row k (structurally non-zero).
+  // of U's row k (structurally non-zero), inv_diag_[k] = 1 / u_kk.
   std::array<Mask, kSparse ? N : 1> l_{};
   std::array<Mask, kSparse ? N : 1> u_{};
+  std::array<double, kSparse ? N : 1> inv_diag_{};
 };
 
 }  // namespace afsim
