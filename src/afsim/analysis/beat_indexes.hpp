@@ -1,5 +1,5 @@
 #pragma once
-// Per-beat hemodynamic indexes (SPEC section 7.1) from what the integrator measures
+// Per-beat hemodynamic indexes (docs/model.md section 10.3) from what the integrator measures
 // during one beat (onset of ventricular activation n to onset n+1).
 //
 //   SV      = V_lved - V_lves                                   [ml]
@@ -54,7 +54,7 @@ using BeatIndexes = std::array<double, kIndexCount>;
 
 BeatIndexes compute_beat_indexes(const BeatMeasurements& m, double V0_lv_ml);
 
-/// Elastic potential energy PE [mmHg ml] of the PVA model (SPEC 7.1).
+/// Elastic potential energy PE [mmHg ml] of the PVA model (docs/model.md section 10.3).
 double potential_energy_mmHg_ml(double P_es_mmHg, double V_es_ml, double P_ed_mmHg, double V_ed_ml,
                                 double V0_ml);
 

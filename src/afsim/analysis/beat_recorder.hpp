@@ -10,7 +10,7 @@
 // Integrands (kIntegrandCount): x and x^2 of each temporal signal (beat_indexes.hpp), then
 // P_lv dV_lv/dt (int P_lv dV_lv, the stroke work).
 //
-// End-systole = aortic closure, end-diastole = mitral closure (docs/model.md, index definitions).
+// End-systole = aortic closure, end-diastole = mitral closure (docs/model.md section 10.1).
 // closure "flow": the falling zero of the valve's dP (end of forward flow); "angle": the leaflet
 // arrives at theta_min (reported by the integrator through leaflet_closed()).
 // End-systole of beat n is the last aortic closure before the next aortic opening (it may

@@ -2,7 +2,7 @@
 // The 29 hemodynamic indexes of Anselmino et al. 2015, Table 1, in table order.
 // Keys and units are exactly those of data/reference/anselmino2015_table1.csv.
 // "temporal" indexes are the mean/SD of a continuous signal over all collected time;
-// "per_beat" indexes are one value per beat, then mean/SD over beats (SPEC 7.1).
+// "per_beat" indexes are one value per beat, then mean/SD over beats (docs/model.md 10.2).
 #include <array>
 #include <cstddef>
 #include <optional>

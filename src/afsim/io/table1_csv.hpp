@@ -30,7 +30,7 @@ Table1 parse_table1_csv(std::string_view text, const std::string& source);
 std::string format_table1_csv(const Table1& t, const std::vector<std::string>& comments);
 
 /// Maximum % variation of the means relative to the first heart rate, with its sign
-/// (SPEC 7.1): the (m_i - m_0)/m_0 x 100 of largest magnitude.
+/// (docs/model.md section 10.4): the (m_i - m_0)/m_0 x 100 of largest magnitude.
 double max_variation_pct(const std::vector<double>& means);
 /// The paper's bold rows: |max % variation| > 15 %.
 inline bool is_bold(double max_var_pct) { return max_var_pct > 15.0 || max_var_pct < -15.0; }

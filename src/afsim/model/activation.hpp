@@ -1,5 +1,5 @@
 #pragma once
-// Chamber activation functions e(t) in [0, 1] (SPEC section 2).
+// Chamber activation functions e(t) in [0, 1] (docs/model.md sections 2.2 and 2.3).
 //
 // Ventricles, tau = time since the onset of the current beat:
 //   e_v = 1/2 [1 - cos(pi tau / T_vcp)]                 0 <= tau < T_vcp

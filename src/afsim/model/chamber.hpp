@@ -1,5 +1,5 @@
 #pragma once
-// Heart chamber as a time-varying elastance, no resistive or viscous term (SPEC 2):
+// Heart chamber as a time-varying elastance, no resistive or viscous term (docs/model.md 2.1):
 //   P [mmHg] = p0 + E(t) (V - V0),   E(t) = E_B + E_A e(t)   [mmHg/ml]
 //   dV/dt [ml/s] = Q_in - Q_out
 //   dP/dt = E_A de/dt (V - V0) + E(t) dV/dt

@@ -1,7 +1,8 @@
 #pragma once
-// The hard stops of the dynamic valve leaflets (SPEC section 3) as a hybrid system: each leaflet
-// is free, or held at theta_min / theta_max. A solver finds the switching instants as roots of
-// two event functions per valve, g[2k] ("lo") and g[2k + 1] ("hi"), which depend on the mode:
+// The hard stops of the dynamic valve leaflets (docs/model.md section 4) as a hybrid system:
+// each leaflet is free, or held at theta_min / theta_max. A solver finds the switching instants
+// as roots of two event functions per valve, g[2k] ("lo") and g[2k + 1] ("hi"), which depend on
+// the mode:
 //   free:    lo = theta - theta_min,  hi = theta_max - theta   (a stop is reached when one falls
 //            through 0)
 //   at_min:  lo = a0, the leaflet's acceleration at rest (omega = 0): it is released when a0

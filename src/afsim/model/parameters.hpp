@@ -20,7 +20,7 @@ struct ChamberParameters {
   double V0_ml = 0;                  ///< unstressed volume
 };
 
-/// Korakianitis-Shi dynamic valve (SPEC section 3).
+/// Korakianitis-Shi dynamic valve (docs/model.md section 3).
 struct ValveParameters {
   double CQ_ml_per_s_per_sqrt_mmHg = 0;  ///< flow coefficient
   double Kp_rad_per_s2_per_mmHg = 0;     ///< pressure force
@@ -77,7 +77,7 @@ struct ValveSetParameters {
   ValveParameters mitral, aortic, tricuspid, pulmonary;
 };
 
-/// Ventricular and atrial activation timing (SPEC section 2).
+/// Ventricular and atrial activation timing (docs/model.md section 2).
 struct ActivationParameters {
   double T_vcp_at_1s_s = 0;  ///< ventricular contraction duration at RR = 1 s
   double T_vrp_at_1s_s = 0;  ///< ventricular relaxation duration at RR = 1 s
@@ -87,7 +87,7 @@ struct ActivationParameters {
   double atrial_duration_fraction = 0;  ///< atrial bump width, fraction of RR
 };
 
-/// Beat-to-beat RR process (SPEC sections 5-6).
+/// Beat-to-beat RR process (docs/model.md section 7).
 struct RhythmParameters {
   RhythmKind kind = RhythmKind::af;
   double hr_bpm = 0;                 ///< mean heart rate; mean RR = 60 / hr
@@ -107,7 +107,7 @@ struct RhythmParameters {
   std::shared_ptr<const RrSeries> recorded;
 };
 
-/// E_max(n) = a * RR_{n-1}/RR_{n-2} + b (SPEC section 5 (3)).
+/// E_max(n) = a * RR_{n-1}/RR_{n-2} + b (docs/model.md section 8).
 struct ContractilityParameters {
   ContractilityModulation modulation = ContractilityModulation::none;
   double ratio_coefficient_mmHg_per_ml = 0;  ///< a = 0.59

@@ -1,5 +1,5 @@
 #pragma once
-// Vessel segments (SPEC sections 1 and 4). No unstressed volume: V = C P.
+// Vessel segments (docs/model.md sections 1 and 5). No unstressed volume: V = C P.
 //   R-L-C (sinus, artery):  C dP/dt = Q_in - Q,   L dQ/dt = P - P_down - R_out Q
 //     (for the artery, R_out = R_artery + R_arterioles + R_capillaries: pure resistances in series)
 //   R-C (veins):            C dP/dt = Q_in - Q,   Q = (P - P_down) / R

@@ -1,13 +1,13 @@
 #pragma once
 // Beat schedule: turns the RR sequence into what drives the heart during each beat.
 //
-// At the onset of beat n (SPEC 7, "beat bookkeeping") the RR interval RR_n is drawn (the
+// At the onset of beat n (docs/model.md section 7.7) the RR interval RR_n is drawn (the
 // first simulation.transient_beats beats take the generator's transient_rr_s instead, if it
 // has one: a recorded series runs its transient at its mean RR) and
 //   T_vcp,n = T_vcp(1 s) * s(RR_n),  T_vrp,n = T_vrp(1 s) * s(RR_n),
 //   s = sqrt(RR_n / 1 s) (default), RR_n / 1 s (linear) or 1 (fixed);
 //   atrial bump (sinus rhythm): start onset_n + f_on RR_n, width f_w RR_n;
-//   LV contractility E_lv,A(n) (SPEC 5 (3)), with x = RR_{n-1} / RR_{n-2} (x = 1 for n < 2):
+//   LV contractility E_lv,A(n) (docs/model.md section 8), x = RR_{n-1} / RR_{n-2} (1 for n < 2):
 //     none:             E_lv,A
 //     mean_preserving:  E_lv,A (a x + b) / (a + b)
 //     absolute:         (a x + b) - E_lv,B        (E_max(n) = a x + b)

@@ -1,5 +1,5 @@
 #pragma once
-// Exponentially modified Gaussian (EMG) model of AF RR intervals (SPEC section 6).
+// Exponentially modified Gaussian (EMG) model of AF RR intervals (docs/model.md section 7.2).
 //
 //   RR = X + Y,  X ~ N(mu_G, sigma_G^2) [s],  Y ~ Exp(gamma) [gamma in 1/s, mean 1/gamma s]
 //

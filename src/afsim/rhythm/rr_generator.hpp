@@ -1,5 +1,5 @@
 #pragma once
-// Beat-to-beat RR-interval generators (SPEC sections 5-6). All intervals in s.
+// Beat-to-beat RR-interval generators (docs/model.md section 7). All intervals in s.
 //
 //   af    RR ~ EMG: RR = mu_G + sigma_G * N(0,1) + Exp(gamma), parameters from the rate law
 //         (emg_distribution.hpp) with mean mu = 60 / hr_bpm and cv = af_cv
