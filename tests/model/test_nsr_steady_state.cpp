@@ -20,8 +20,8 @@
 
 #include "afsim/analysis/index_catalog.hpp"
 #include "afsim/io/config_loader.hpp"
-#include "afsim/simulation/run.hpp"
 #include "afsim/simulation/heart_integrator.hpp"
+#include "afsim/simulation/run.hpp"
 
 namespace afsim {
 namespace {

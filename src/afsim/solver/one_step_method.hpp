@@ -29,16 +29,16 @@ namespace afsim {
 /// y' = f(t, y): `rhs` writes dy/dt for the N states.
 template <class S>
 concept OdeSystem = requires(S& s, double t, const double* y, double* out) {
-  { s.rhs(t, y, out) };
+  {s.rhs(t, y, out)};
 };
 
 /// What a linearly implicit (Rosenbrock) method needs besides f: the Jacobian df/dy, written
 /// row-major (J[i * N + j] = d f_i / d y_j), and df/dt at fixed y.
 template <class S>
-concept OdeSystemWithJacobian = OdeSystem<S> && requires(S& s, double t, const double* y,
-                                                         double* out) {
-  { s.jacobian(t, y, out) };
-  { s.time_derivative(t, y, out) };
+concept OdeSystemWithJacobian = OdeSystem<S> &&
+    requires(S& s, double t, const double* y, double* out) {
+  {s.jacobian(t, y, out)};
+  {s.time_derivative(t, y, out)};
 };
 
 template <std::size_t N>
@@ -62,10 +62,10 @@ struct OneStepCounters {
 
 enum class StepStatus : std::uint8_t {
   accepted,
-  step_too_small,     ///< the controller asked for h < h_min_s
+  step_too_small,  ///< the controller asked for h < h_min_s
   too_many_rejections,
-  non_finite,         ///< f, the Jacobian or the new state was not finite
-  singular_matrix,    ///< Rosenbrock: I / (gamma h) - J could not be factored
+  non_finite,       ///< f, the Jacobian or the new state was not finite
+  singular_matrix,  ///< Rosenbrock: I / (gamma h) - J could not be factored
 };
 
 /// Weighted RMS norm of an error estimate, Hairer's sk_i = atol_i + rtol max(|y0_i|, |y1_i|).
