@@ -1,5 +1,5 @@
 #pragma once
-// The closed loop (SPEC section 1):
+// The closed loop (docs/model.md section 1):
 //   la -(mitral)-> lv -(aortic)-> sas -> sat -> [sar, scp] -> svn -> ra -(tricuspid)-> rv
 //   -(pulmonary)-> pas -> pat -> [par, pcp] -> pvn -> la
 // 22 ODE states: 4 chamber volumes, sinus and artery (P, Q) of both circuits, venous

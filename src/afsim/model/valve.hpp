@@ -1,5 +1,5 @@
 #pragma once
-// Heart valve (Korakianitis & Shi 2006), SPEC section 3. dP = P_upstream - P_downstream.
+// Heart valve (Korakianitis & Shi 2006), docs/model.md section 3. dP = P_upstream - P_downstream.
 //
 // Flow (algebraic, no valve inertance):
 //   Q [ml/s] = CQ AR(theta) sign(dP) sqrt(|dP|),  AR = (1 - cos theta)^2 / (1 - cos theta_max)^2
