@@ -3,6 +3,8 @@
 // solve with it once per stage (Rodas4 has 6 stages, so 6 solves), with the two Newton-matrix
 // solvers of solver/rosenbrock_method.hpp:
 //
+//   BM_NewtonStep<SparseSolver>  SparseNewtonMatrix<22> (the default): analysed pattern, static
+//                                pivots in a short-chain order, partial-pivoting fallback
 //   BM_NewtonStep<DenseLuSolver> DenseLuNewtonMatrix<22>: the project's DenseLu<N> (skips zeros)
 //   BM_NewtonStep<EigenSolver>   EigenNewtonMatrix<22>: Eigen::PartialPivLU, fixed size
 //   BM_Factor<...>           form + factor only
@@ -28,6 +30,7 @@
 #include "afsim/rhythm/rr_generator.hpp"
 #include "afsim/simulation/heart_integrator.hpp"
 #include "afsim/solver/rosenbrock_method.hpp"
+#include "afsim/solver/sparse_newton_matrix.hpp"
 
 namespace {
 
@@ -157,12 +160,16 @@ void BM_Solve(benchmark::State& st) {
   st.SetItemsProcessed(st.iterations());
 }
 
+using SparseSolver = afsim::SparseNewtonMatrix<kStateCount>;
 using DenseLuSolver = afsim::DenseLuNewtonMatrix<kStateCount>;
 using EigenSolver = afsim::EigenNewtonMatrix<kStateCount>;
+BENCHMARK_TEMPLATE(BM_NewtonStep, SparseSolver);
 BENCHMARK_TEMPLATE(BM_NewtonStep, DenseLuSolver);
 BENCHMARK_TEMPLATE(BM_NewtonStep, EigenSolver);
+BENCHMARK_TEMPLATE(BM_Factor, SparseSolver);
 BENCHMARK_TEMPLATE(BM_Factor, DenseLuSolver);
 BENCHMARK_TEMPLATE(BM_Factor, EigenSolver);
+BENCHMARK_TEMPLATE(BM_Solve, SparseSolver);
 BENCHMARK_TEMPLATE(BM_Solve, DenseLuSolver);
 BENCHMARK_TEMPLATE(BM_Solve, EigenSolver);
 

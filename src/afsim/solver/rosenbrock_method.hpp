@@ -38,19 +38,22 @@
 // First step: settings.h_initial_s, else Hairer's starting step estimate (HINIT of dopri5.f,
 // Hairer, Norsett & Wanner, Solving ODE I, Sec. II.4), which costs one extra f evaluation.
 //
-// Linear algebra: fixed size, no heap. NewtonMatrix is DenseLuNewtonMatrix<N> (the project's
-// DenseLu<N>, which skips the Jacobian's zeros) or EigenNewtonMatrix<N> (Eigen::PartialPivLU).
-// Measured at N = 22 on the circulation's analytic Jacobian at a mid-systole state (48 of
-// 484 entries non-zero), gamma h = 0.25e-3 s: forming I / (gamma h) - J, factoring it and
-// solving 6 times (one Rodas4 step attempt), CPU time, median of 5, Release, GCC 12, shared
-// 2-core machine (load ~2.7):
-//   DenseLuNewtonMatrix<22>  2874 ns  (factor 782 ns, one solve 338 ns)
-//   EigenNewtonMatrix<22>    4842 ns  (factor 2469 ns, one solve 346 ns)
-//   build-rosenbrock/bench/bench_linear_algebra --benchmark_repetitions=5
-//       --benchmark_report_aggregates_only=true
-// DenseLu wins on the factorisation (it skips the zeros; Eigen's LU does not), so it
-// is the default (DefaultNewtonMatrix).
-//
+// Linear algebra: fixed size, no heap. NewtonMatrix is SparseNewtonMatrix<N> (the default
+// for 8 <= N <= 64: sparse_newton_matrix.hpp, the analysed sparsity pattern in an order with
+// short dependency chains, static pivots, a growth check and DenseLu as the fallback),
+// DenseLuNewtonMatrix<N> (the project's DenseLu<N>, partial pivoting on the matrix's
+// structure) or EigenNewtonMatrix<N> (Eigen::PartialPivLU). Measured at N = 22, forming
+// I / (gamma h) - J, factoring it and solving 6 times (one Rodas4 step attempt), CPU time,
+// Release, GCC 12, shared 2-core machine (load ~1.1), median of 5:
+//   on the circulation's Jacobian at mid-systole (40 of 484 entries non-zero),
+//   gamma h = 0.25e-3 s (build-rodas/bench/bench_linear_algebra --benchmark_repetitions=5
+//   --benchmark_report_aggregates_only=true):
+//     SparseNewtonMatrix<22>    613 ns  (factor 218 ns, one solve 111 ns)
+//     DenseLuNewtonMatrix<22>  1026 ns  (factor 390 ns, one solve 163 ns)
+//     EigenNewtonMatrix<22>    4205 ns  (factor 3413 ns, one solve 400 ns)
+//   over 2619 (J, 1 / (gamma h)) of a 75 bpm rodas4 run (every 20th factorisation), min of
+//   40 passes: SparseNewtonMatrix 731 ns (factor 262 ns), DenseLuNewtonMatrix 1218 ns
+//   (factor 429 ns); no factorisation fell back to partial pivoting.
 // Tableau: the Method template argument, Rodas4 (default) or Rodas5P (Steinebach 2023; 8
 // stages, order 5(4), dense output of order 4 (3 on a stiff Prothero-Robinson component,
 // where Rodas4's drops to 2), see struct Rodas5P); any stiffly accurate tableau of this form
@@ -70,6 +73,7 @@
 
 #include "afsim/solver/dense_lu.hpp"
 #include "afsim/solver/one_step_method.hpp"
+#include "afsim/solver/sparse_newton_matrix.hpp"
 
 namespace afsim {
 
@@ -237,10 +241,12 @@ class EigenNewtonMatrix {
   Eigen::PartialPivLU<Matrix> lu_;
 };
 
-/// The default Newton-matrix solver: DenseLu, 1.7x faster than Eigen per Rodas4 step at N = 22
-/// (see the top of the file).
+/// The default Newton-matrix solver: SparseNewtonMatrix (sparse_newton_matrix.hpp: the
+/// analysed sparsity pattern, diagonal pivots, partial pivoting as the fallback) for
+/// 8 <= N <= 64, else DenseLu (see the top of the file).
 template <std::size_t N>
-using DefaultNewtonMatrix = DenseLuNewtonMatrix<N>;
+using DefaultNewtonMatrix =
+    std::conditional_t<(N >= 8 && N <= 64), SparseNewtonMatrix<N>, DenseLuNewtonMatrix<N>>;
 
 template <std::size_t N, class Method = Rodas4, class NewtonMatrix = DefaultNewtonMatrix<N>>
 class RosenbrockStepper {
