@@ -389,11 +389,13 @@ class RosenbrockStepper {
   double attempt(Sys& sys, double h) {
     for (std::size_t i = 0; i < kStages; ++i) {
       const double* fi = f0_.data();
+      // The sums over j run as whole-vector updates (vectorised over k), each component's
+      // terms added in the same order (j ascending) as a sum per component.
       if (i > 0) {
-        for (std::size_t k = 0; k < N; ++k) {
-          double s = y_[k];
-          for (std::size_t j = 0; j < i; ++j) s += kTab.a[i][j] * u_[j][k];
-          arg_[k] = s;
+        arg_ = y_;
+        for (std::size_t j = 0; j < i; ++j) {
+          const double aij = kTab.a[i][j];
+          for (std::size_t k = 0; k < N; ++k) arg_[k] += aij * u_[j][k];
         }
         sys.rhs(t_ + kTab.alpha[i] * h, arg_.data(), fi_.data());
         ++counters_.rhs_evaluations;
@@ -403,10 +405,11 @@ class RosenbrockStepper {
       for (std::size_t j = 0; j < i; ++j) hc[j] = kTab.c[i][j] / h;
       const double hd = h * kTab.d[i];
       double* b = u_[i].data();
-      for (std::size_t k = 0; k < N; ++k) {
-        double s = fi[k] + hd * ft_[k];
-        for (std::size_t j = 0; j < i; ++j) s += hc[j] * u_[j][k];
-        b[k] = s;
+      for (std::size_t k = 0; k < N; ++k) b[k] = fi[k] + hd * ft_[k];
+      for (std::size_t j = 0; j < i; ++j) {
+        const double hcj = hc[j];
+        const double* uj = u_[j].data();
+        for (std::size_t k = 0; k < N; ++k) b[k] += hcj * uj[k];
       }
       newton_.solve(b);
     }
@@ -417,12 +420,13 @@ class RosenbrockStepper {
   }
 
   void accept(double h_step, double t_end) {
-    for (std::size_t r = 0; r < kDense; ++r)
-      for (std::size_t k = 0; k < N; ++k) {
-        double s = 0;
-        for (std::size_t j = 0; j < kStages; ++j) s += kTab.dense[r][j] * u_[j][k];
-        q_[r][k] = s;
+    for (std::size_t r = 0; r < kDense; ++r) {
+      q_[r].fill(0.0);
+      for (std::size_t j = 0; j < kStages; ++j) {
+        const double drj = kTab.dense[r][j];
+        for (std::size_t k = 0; k < N; ++k) q_[r][k] += drj * u_[j][k];
       }
+    }
     y0_ = y_;
     y_ = y_new_;
     t_prev_ = t_;
