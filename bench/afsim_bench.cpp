@@ -2,7 +2,8 @@
 // (see BENCHMARKS.md).
 //
 // For each heart rate (default 50, 75, 130 bpm) of the preset (default anselmino2015-af, AF):
-//   1. one reference run: CVODES with the preset's rtol and atol divided by --tighten (100),
+//   1. one reference run: CVODES at its validated setting (rtol 1e-5, atol 3e-6) divided by
+//      --tighten (100),
 //      same seed; its per-beat records are kept for the RK4 comparison (step 3);
 //   2. --reps rounds of timed runs of run_simulation (transient + N beats), one run of every
 //      method of --methods per round (interleaved, so that the machine's drift hits every method
@@ -113,6 +114,12 @@ Parameters load(const Options& o, double hr) {
   return afsim::load_parameters(req);
 }
 
+/// CVODES's validated setting (docs/model-choices.md item 10): the reference runs at these
+/// divided by --tighten, and cvodes and dopri5 run at them unless --method-tol says otherwise.
+/// The preset's tolerances (rtol = atol = 1e-4) are Rodas4's.
+constexpr double kCvodesRtol = 1e-5;
+constexpr double kCvodesAtol = 3e-6;
+
 /// --methods and --method-tol into settings; the preset's tolerances fill the zeros.
 std::vector<MethodSetting> method_settings(const Options& o, const Parameters& p0) {
   std::vector<MethodSetting> out;
@@ -120,8 +127,13 @@ std::vector<MethodSetting> method_settings(const Options& o, const Parameters& p
     const auto m = method_from_name(name);
     if (!m) throw std::invalid_argument("--methods: unknown method '" + name + "'");
     MethodSetting s{name, *m, 0, 0};
-    // Rosenbrock methods: rtol = atol = 1e-4 unless --method-tol says otherwise.
+    // Rosenbrock methods: rtol = atol = 1e-4; CVODES and DOPRI5: CVODES's validated setting;
+    // unless --method-tol says otherwise.
     if (*m == SolverMethod::rodas4 || *m == SolverMethod::rodas5p) s.rtol = s.atol = 1e-4;
+    if (*m == SolverMethod::cvodes || *m == SolverMethod::dopri5) {
+      s.rtol = kCvodesRtol;
+      s.atol = kCvodesAtol;
+    }
     out.push_back(s);
   }
   for (const auto& spec : o.method_tols) {
@@ -296,9 +308,9 @@ void print_header(const Options& o, const Parameters& p0, const std::vector<Meth
   for (const auto& m : ms)
     std::cout << "  method    " << m.name << ": rtol " << fmt("%g", m.rtol) << ", atol "
               << fmt("%g", m.atol) << "\n";
-  std::cout << "  reference cvodes: rtol " << fmt("%g", p0.solver.rtol / o.tighten) << ", atol "
-            << fmt("%g", p0.solver.atol / o.tighten) << " (the preset's, " << fmt("%g", o.tighten)
-            << "x tighter), same seed, one per HR\n";
+  std::cout << "  reference cvodes: rtol " << fmt("%g", kCvodesRtol / o.tighten) << ", atol "
+            << fmt("%g", kCvodesAtol / o.tighten) << " (CVODES's validated setting, "
+            << fmt("%g", o.tighten) << "x tighter), same seed, one per HR\n";
   for (const auto& s : o.sets) std::cout << "  --set     " << s << "\n";
   std::cout << "  atol is x solver.state_scale; ms/beat = wall of run_simulation / (transient + "
                "collected beats); work counters per the same beat count\n\n";
@@ -333,11 +345,11 @@ void run_hr(const Options& o, const std::vector<MethodSetting>& settings, HrResu
   const Parameters p = load(o, r.hr);
   const std::int64_t simulated = p.simulation.transient_beats + p.simulation.beats;
 
-  // The reference: CVODES, preset tolerances / tighten, whatever solver.method says.
+  // The reference: CVODES at its validated setting / tighten, whatever solver.method says.
   Parameters pref = p;
   pref.solver.method = SolverMethod::cvodes;
-  pref.solver.rtol /= o.tighten;
-  pref.solver.atol /= o.tighten;
+  pref.solver.rtol = kCvodesRtol / o.tighten;
+  pref.solver.atol = kCvodesAtol / o.tighten;
   std::vector<afsim::BeatRecord> recs;
   recs.reserve(static_cast<std::size_t>(p.simulation.beats));
   afsim::RunOptions ropt;
@@ -492,8 +504,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--method-tol", o.method_tols,
                  "METHOD=RTOL[:ATOL] (repeatable; ATOL defaults to RTOL; atol is x "
-                 "solver.state_scale). Defaults: rodas4, rodas5p 1e-4; cvodes, dopri5 the "
-                 "preset's");
+                 "solver.state_scale). Defaults: rodas4, rodas5p 1e-4; cvodes, dopri5 1e-5:3e-6 "
+                 "(CVODES's validated setting)");
   app.add_option("--tighten", o.tighten, "Reference run: rtol and atol divided by this")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
