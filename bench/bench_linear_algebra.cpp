@@ -31,6 +31,7 @@
 #include "afsim/simulation/heart_integrator.hpp"
 #include "afsim/solver/rosenbrock_method.hpp"
 #include "afsim/solver/sparse_newton_matrix.hpp"
+#include "sample_at.hpp"
 
 namespace {
 
@@ -42,24 +43,7 @@ using afsim::State;
 constexpr double kGammaH_s = 0.25 * 1e-3;
 constexpr int kSolvesPerStep = 6;  // Rodas4 stages
 
-/// Catches the trace sample nearest to a requested instant.
-class SampleAt final : public afsim::TraceSink {
- public:
-  explicit SampleAt(double t_s) : t_s_(t_s) {}
-  void sample(double t_s, const State& y, const afsim::Derived&) override {
-    const double dist = std::fabs(t_s - t_s_);
-    if (dist < best_dist_) {
-      best_dist_ = dist;
-      y_ = y;
-    }
-  }
-  const State& state() const { return y_; }
-
- private:
-  double t_s_;
-  double best_dist_ = std::numeric_limits<double>::infinity();
-  State y_{};
-};
+using afsim::bench::SampleAt;
 
 /// The circulation's Jacobian (row-major) in the middle of ventricular contraction of the
 /// first beat after the preset transient (the state of bench_model.cpp's MidSystole).

@@ -24,6 +24,7 @@
 #include "afsim/rhythm/beat_schedule.hpp"
 #include "afsim/rhythm/rr_generator.hpp"
 #include "afsim/simulation/heart_integrator.hpp"
+#include "sample_at.hpp"
 
 namespace {
 
@@ -45,24 +46,7 @@ Parameters preset_parameters(double hr_bpm) {
   return afsim::load_parameters(req);
 }
 
-/// Catches the trace sample nearest to a requested instant.
-class SampleAt final : public afsim::TraceSink {
- public:
-  explicit SampleAt(double t_s) : t_s_(t_s) {}
-  void sample(double t_s, const State& y, const afsim::Derived&) override {
-    const double dist = std::fabs(t_s - t_s_);
-    if (dist < best_dist_) {
-      best_dist_ = dist;
-      y_ = y;
-    }
-  }
-  const State& state() const { return y_; }
-
- private:
-  double t_s_;
-  double best_dist_ = std::numeric_limits<double>::infinity();
-  State y_{};
-};
+using afsim::bench::SampleAt;
 
 /// A state in the middle of ventricular contraction (tau = T_vcp / 2, aortic valve open) of
 /// the first beat after the preset transient, with the leaflet states and beat drive there.
