@@ -71,15 +71,7 @@ struct MidSystoleJacobian {
     done.clear();
     integ.run_beat(beat, done, &sink, 1e-4);
     const State& y = sink.state();
-    std::array<LeafletState, kValveCount> leaflets{};
-    for (std::size_t k = 0; k < kValveCount; ++k) {
-      const afsim::Valve& v = circ.valve(static_cast<afsim::ValveId>(k));
-      const double theta = y[afsim::state::theta_mi + k];
-      const double omega = y[afsim::state::omega_mi + k];
-      leaflets[k] = LeafletState::free;
-      if (omega == 0.0 && theta == v.theta_min_rad) leaflets[k] = LeafletState::at_min;
-      if (omega == 0.0 && theta == v.theta_max_rad) leaflets[k] = LeafletState::at_max;
-    }
+    const auto leaflets = afsim::bench::leaflet_modes_of(circ, y);
     circ.jacobian(t_s, y.data(), J.data(), beat.drive, leaflets);
     for (double v : J) nonzeros += (v != 0.0);
   }

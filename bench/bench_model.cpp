@@ -74,15 +74,7 @@ struct MidSystole {
     done.clear();
     integ.run_beat(beat, done, &sink, 1e-4);
     y = sink.state();
-    // A leaflet resting exactly on a stop with omega = 0 is held there; otherwise it moves.
-    for (std::size_t k = 0; k < kValveCount; ++k) {
-      const afsim::Valve& v = circ.valve(static_cast<afsim::ValveId>(k));
-      const double theta = y[afsim::state::theta_mi + k];
-      const double omega = y[afsim::state::omega_mi + k];
-      leaflets[k] = LeafletState::free;
-      if (omega == 0.0 && theta == v.theta_min_rad) leaflets[k] = LeafletState::at_min;
-      if (omega == 0.0 && theta == v.theta_max_rad) leaflets[k] = LeafletState::at_max;
-    }
+    leaflets = afsim::bench::leaflet_modes_of(circ, y);
   }
 };
 

@@ -19,25 +19,13 @@
 
 #include "afsim/solver/explicit_rk_method.hpp"
 #include "support/allocation_counter.hpp"
+#include "support/measurements.hpp"
 
 namespace afsim {
 namespace {
 
-void measured(const std::string& name, double value) {
-  ::testing::Test::RecordProperty(name, std::to_string(value));
-  if (std::getenv("AFSIM_PRINT_MEASUREMENTS") != nullptr) {
-    std::printf("  measured %s = %.6g\n", name.c_str(), value);
-  }
-}
-
-/// Loop guard: a broken stepper that creeps fails the test instead of hanging it.
-template <class Stepper>
-bool below_step_cap(const Stepper& st) {
-  const auto& c = st.counters();
-  if (c.accepted_steps + c.rejected_steps < 200000) return true;
-  ADD_FAILURE() << "more than 200000 steps";
-  return false;
-}
+using testing_support::below_step_cap;
+using testing_support::measured;
 
 /// Least-squares slope of log(err) against log(h).
 double fitted_order(const std::vector<double>& h, const std::vector<double>& err) {

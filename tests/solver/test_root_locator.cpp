@@ -17,6 +17,7 @@
 
 #include "afsim/solver/explicit_rk_method.hpp"
 #include "afsim/solver/root_locator.hpp"
+#include "support/measurements.hpp"
 
 namespace afsim {
 namespace {
@@ -24,21 +25,8 @@ namespace {
 constexpr double kTol = 1e-10;  // the project's stated event precision
 constexpr double kPi = std::numbers::pi;
 
-void measured(const std::string& name, double value) {
-  ::testing::Test::RecordProperty(name, std::to_string(value));
-  if (std::getenv("AFSIM_PRINT_MEASUREMENTS") != nullptr) {
-    std::printf("  measured %s = %.9g\n", name.c_str(), value);
-  }
-}
-
-/// Loop guard: a broken stepper that creeps fails the test instead of hanging it.
-template <class Stepper>
-bool below_step_cap(const Stepper& st) {
-  const auto& c = st.counters();
-  if (c.accepted_steps + c.rejected_steps < 200000) return true;
-  ADD_FAILURE() << "more than 200000 steps";
-  return false;
-}
+using testing_support::below_step_cap;
+using testing_support::measured;
 
 /// Locates the root of g on [a, b] and checks it against the exact root: the returned time is
 /// past the crossing and within the tolerance of it. Returns the evaluation count.
