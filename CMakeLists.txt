@@ -72,12 +72,49 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${CMAKE_SOURCE_D
 configure_file(cmake/embedded_data.cpp.in "${CMAKE_BINARY_DIR}/generated/embedded_data.cpp" @ONLY)
 configure_file(cmake/version.hpp.in "${CMAKE_BINARY_DIR}/generated/afsim/version.hpp" @ONLY)
 
-file(GLOB_RECURSE AFSIM_LIB_SOURCES CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/src/afsim/*.cpp")
-add_library(afsim_core STATIC ${AFSIM_LIB_SOURCES} "${CMAKE_BINARY_DIR}/generated/embedded_data.cpp")
-target_include_directories(afsim_core PUBLIC "${CMAKE_SOURCE_DIR}/src" "${CMAKE_BINARY_DIR}/generated")
-target_link_libraries(afsim_core PUBLIC SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared
-  SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
-  Eigen3::Eigen ${AFSIM_TOML} nlohmann_json::nlohmann_json OpenSSL::Crypto Threads::Threads)
+# The library is one static target per layer (ARCHITECTURE.md), each linking only the layers
+# below it: afsim_layer(NAME DEPENDS ...) builds src/afsim/NAME/*.cpp into afsim_NAME. The graph
+# is also written to generated/afsim_layers.txt, and tests/architecture/test_layers.cpp fails
+# when a file includes a layer its target does not link (directly or through a lower layer).
+set(AFSIM_LAYER_GRAPH "")
+set(AFSIM_LAYERS "")
+function(afsim_layer name)
+  cmake_parse_arguments(PARSE_ARGV 1 L "" "" "DEPENDS;EXTRA_SOURCES")
+  file(GLOB sources CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/src/afsim/${name}/*.cpp")
+  add_library(afsim_${name} STATIC ${sources} ${L_EXTRA_SOURCES})
+  set_target_properties(afsim_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  foreach(dep IN LISTS L_DEPENDS)
+    target_link_libraries(afsim_${name} PUBLIC afsim_${dep})
+  endforeach()
+  string(REPLACE ";" " " deps "${L_DEPENDS}")
+  set(AFSIM_LAYER_GRAPH "${AFSIM_LAYER_GRAPH}${name}: ${deps}\n" PARENT_SCOPE)
+  set(AFSIM_LAYERS ${AFSIM_LAYERS} ${name} PARENT_SCOPE)
+endfunction()
+
+afsim_layer(model)
+target_include_directories(afsim_model PUBLIC "${CMAKE_SOURCE_DIR}/src" "${CMAKE_BINARY_DIR}/generated")
+afsim_layer(rhythm DEPENDS model)
+afsim_layer(solver DEPENDS model)
+target_link_libraries(afsim_solver PUBLIC SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared
+  SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared Eigen3::Eigen)
+afsim_layer(analysis DEPENDS model)
+afsim_layer(input DEPENDS rhythm analysis
+  EXTRA_SOURCES "${CMAKE_BINARY_DIR}/generated/embedded_data.cpp")
+target_link_libraries(afsim_input PUBLIC ${AFSIM_TOML} OpenSSL::Crypto)
+afsim_layer(simulation DEPENDS rhythm solver analysis)
+afsim_layer(output DEPENDS simulation input)
+target_link_libraries(afsim_output PUBLIC nlohmann_json::nlohmann_json)
+afsim_layer(study DEPENDS output)
+target_link_libraries(afsim_study PUBLIC Threads::Threads)
+afsim_layer(figures DEPENDS study)
+afsim_layer(sweep DEPENDS figures)
+file(WRITE "${CMAKE_BINARY_DIR}/generated/afsim_layers.txt"
+  "# layer: the layers its target links (CMakeLists.txt afsim_layer), bottom to top\n${AFSIM_LAYER_GRAPH}")
+
+# afsim_core: the whole library, for the programs (app/, python/, bench/, tests/, fuzz/).
+add_library(afsim_core INTERFACE)
+target_link_libraries(afsim_core INTERFACE afsim_sweep)
+
 # MPI (Debian libopenmpi-dev, openmpi-bin): `mpirun -n K afsim sweep ...` spreads the cases of a
 # sweep over ranks (src/afsim/sweep/mpi_pool.*, docs/sweeps.md). Optional: without it the build
 # is the same and sweeps run on threads only.
@@ -87,13 +124,11 @@ if(AFSIM_WITH_MPI AND NOT AFSIM_FUZZ)
 endif()
 if(MPI_CXX_FOUND)
   message(STATUS "MPI found: afsim sweep runs across ranks under mpirun")
-  target_link_libraries(afsim_core PRIVATE MPI::MPI_CXX)
-  target_compile_definitions(afsim_core PRIVATE AFSIM_HAVE_MPI=1)
+  target_link_libraries(afsim_sweep PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(afsim_sweep PRIVATE AFSIM_HAVE_MPI=1)
 else()
   message(STATUS "MPI not found: afsim sweep runs on threads only")
 endif()
-# The Python extension (python/) links the library into a shared object.
-set_target_properties(afsim_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 file(GLOB AFSIM_APP_SOURCES CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/app/*.cpp")
 add_executable(afsim ${AFSIM_APP_SOURCES})

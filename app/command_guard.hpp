@@ -5,8 +5,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "afsim/io/atomic_file.hpp"
-#include "afsim/io/config_loader.hpp"
+#include "afsim/input/config_loader.hpp"
+#include "afsim/output/atomic_file.hpp"
 #include "afsim/simulation/run.hpp"
 #include "commands.hpp"
 

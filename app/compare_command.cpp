@@ -12,7 +12,7 @@
 #include <thread>
 
 #include "afsim/figures/comparison_figures.hpp"
-#include "afsim/io/atomic_file.hpp"
+#include "afsim/output/atomic_file.hpp"
 #include "afsim/study/rhythm_comparison.hpp"
 #include "afsim/study/study_outputs.hpp"
 #include "command_guard.hpp"

@@ -2,7 +2,7 @@
 #include <iostream>
 #include <memory>
 
-#include "afsim/io/config_loader.hpp"
+#include "afsim/input/config_loader.hpp"
 #include "command_guard.hpp"
 #include "commands.hpp"
 #include "model_options.hpp"

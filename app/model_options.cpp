@@ -1,6 +1,6 @@
 #include "model_options.hpp"
 
-#include "afsim/io/config_loader.hpp"
+#include "afsim/input/config_loader.hpp"
 #include "afsim/model/parameter_schema.hpp"
 #include "afsim/rhythm/rr_generator.hpp"
 #include "afsim/rhythm/rr_series.hpp"

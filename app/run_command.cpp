@@ -7,8 +7,8 @@
 
 #include "afsim/analysis/index_catalog.hpp"
 #include "afsim/figures/run_figures.hpp"
-#include "afsim/io/atomic_file.hpp"
-#include "afsim/io/run_output.hpp"
+#include "afsim/output/atomic_file.hpp"
+#include "afsim/output/run_output.hpp"
 #include "afsim/simulation/run.hpp"
 #include "command_guard.hpp"
 #include "commands.hpp"

@@ -9,7 +9,7 @@
 #include <memory>
 #include <thread>
 
-#include "afsim/io/atomic_file.hpp"
+#include "afsim/output/atomic_file.hpp"
 #include "afsim/sweep/case_parameters.hpp"
 #include "afsim/sweep/mpi_pool.hpp"
 #include "afsim/sweep/sensitivity.hpp"

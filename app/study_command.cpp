@@ -9,7 +9,7 @@
 #include <thread>
 
 #include "afsim/figures/study_figures.hpp"
-#include "afsim/io/atomic_file.hpp"
+#include "afsim/output/atomic_file.hpp"
 #include "afsim/study/fidelity.hpp"
 #include "afsim/study/rate_study.hpp"
 #include "afsim/study/study_outputs.hpp"

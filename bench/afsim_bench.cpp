@@ -35,7 +35,7 @@
 #include <vector>
 
 #include "afsim/analysis/index_catalog.hpp"
-#include "afsim/io/config_loader.hpp"
+#include "afsim/input/config_loader.hpp"
 #include "afsim/simulation/run.hpp"
 #include "afsim/solver/one_step_stepper.hpp"
 #include "afsim/version.hpp"

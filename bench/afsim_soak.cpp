@@ -21,7 +21,7 @@
 #include <thread>
 #include <vector>
 
-#include "afsim/io/config_loader.hpp"
+#include "afsim/input/config_loader.hpp"
 #include "afsim/simulation/run.hpp"
 #include "afsim/version.hpp"
 #include "run_environment.hpp"

@@ -27,7 +27,7 @@
 #include <string_view>
 #include <vector>
 
-#include "afsim/io/config_loader.hpp"
+#include "afsim/input/config_loader.hpp"
 #include "toml_assert_hook.hpp"
 
 namespace {

@@ -1,5 +1,5 @@
 // libFuzzer target for the RR-file parser (parse_rr_text and make_rr_series of
-// src/afsim/io/rr_file.hpp, the code path of `afsim run --rr-file FILE`), in memory.
+// src/afsim/input/rr_file.hpp, the code path of `afsim run --rr-file FILE`), in memory.
 //
 // Input: an RR file. If its first line is `format:` followed by words, they select the format
 // and the rest of the input is the file: `csv` reads the CSV column "RR", `ms` the unit ms:
@@ -21,7 +21,7 @@
 #include <string_view>
 #include <vector>
 
-#include "afsim/io/rr_file.hpp"
+#include "afsim/input/rr_file.hpp"
 
 namespace {
 

@@ -21,3 +21,6 @@ endforeach()
 if(MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)
   target_compile_definitions(test_sweep_cli PRIVATE AFSIM_TEST_MPIRUN="${MPIEXEC_EXECUTABLE}")
 endif()
+# The layer graph that CMakeLists.txt declares (afsim_layer), checked against every include.
+target_compile_definitions(test_layers PRIVATE
+  AFSIM_LAYER_GRAPH="${CMAKE_BINARY_DIR}/generated/afsim_layers.txt")

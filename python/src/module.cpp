@@ -8,7 +8,7 @@
 
 #include <stdexcept>
 
-#include "afsim/io/config_loader.hpp"
+#include "afsim/input/config_loader.hpp"
 #include "afsim/simulation/run.hpp"
 #include "afsim/solver/stepper.hpp"
 #include "bindings.hpp"

@@ -3,8 +3,8 @@
 // functions afsim.presets, afsim.params, the index catalogue and the paper's Table 1.
 //
 // A recorded series as data (rr_s) is played back as the config loader plays back
-// rhythm.rr_file (io/config_loader.cpp, load_recorded_rhythm): the same plausibility bounds
-// per interval (io/rr_file.hpp, 0.2-3 s), rhythm.hr_bpm = 60 / mean RR inside the schema's
+// rhythm.rr_file (input/config_loader.cpp, load_recorded_rhythm): the same plausibility bounds
+// per interval (input/rr_file.hpp, 0.2-3 s), rhythm.hr_bpm = 60 / mean RR inside the schema's
 // range, simulation.beats = the number of intervals. Its provenance (summary "recorded_rr"):
 // source "<rr array>", the SHA-256 and size of the intervals as float64 bytes.
 #include <pybind11/stl.h>
@@ -15,11 +15,11 @@
 #include <sstream>
 
 #include "afsim/analysis/index_catalog.hpp"
-#include "afsim/io/config_loader.hpp"
-#include "afsim/io/embedded_data.hpp"
-#include "afsim/io/rr_file.hpp"
-#include "afsim/io/run_output.hpp"
+#include "afsim/input/config_loader.hpp"
+#include "afsim/input/embedded_data.hpp"
+#include "afsim/input/rr_file.hpp"
 #include "afsim/model/parameter_schema.hpp"
+#include "afsim/output/run_output.hpp"
 #include "afsim/rhythm/rr_series.hpp"
 #include "afsim/version.hpp"
 #include "bindings.hpp"

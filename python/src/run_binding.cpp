@@ -1,7 +1,7 @@
 // afsim._afsim.run: one simulation (simulation/run.hpp), as `afsim run` without files. The
 // beats come back as an array with the columns of beats.csv, the first trace_beats collected
 // beats sampled every trace_dt_s with the columns of trace.csv, the summary and parameters as
-// the JSON of summary.json (io/run_output.hpp).
+// the JSON of summary.json (output/run_output.hpp).
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
@@ -10,9 +10,9 @@
 #include <cstring>
 
 #include "afsim/analysis/index_catalog.hpp"
-#include "afsim/io/config_loader.hpp"
-#include "afsim/io/run_output.hpp"
+#include "afsim/input/config_loader.hpp"
 #include "afsim/model/circulation.hpp"
+#include "afsim/output/run_output.hpp"
 #include "afsim/simulation/run.hpp"
 #include "bindings.hpp"
 

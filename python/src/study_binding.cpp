@@ -1,14 +1,14 @@
 // afsim._afsim.study and .compare: the rate study (study/rate_study.hpp) and AF beside sinus
 // rhythm (study/rhythm_comparison.hpp) without files (an empty `out`). Tables come back as
-// ordered columns {name: values} with the names of table1.csv (io/table1_csv.hpp) and
-// compare.csv (io/comparison_table.hpp), the numbers unrounded; each run's summary as the JSON
+// ordered columns {name: values} with the names of table1.csv (output/table1_csv.hpp) and
+// compare.csv (output/comparison_table.hpp), the numbers unrounded; each run's summary as the JSON
 // of its summary.json.
 #include <pybind11/stl.h>
 
-#include "afsim/io/comparison_table.hpp"
-#include "afsim/io/config_loader.hpp"
-#include "afsim/io/csv_cells.hpp"
-#include "afsim/io/run_output.hpp"
+#include "afsim/input/config_loader.hpp"
+#include "afsim/output/comparison_table.hpp"
+#include "afsim/output/csv_cells.hpp"
+#include "afsim/output/run_output.hpp"
 #include "afsim/study/rate_study.hpp"
 #include "afsim/study/rhythm_comparison.hpp"
 #include "bindings.hpp"

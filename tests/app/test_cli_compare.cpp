@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "afsim/io/comparison_table.hpp"
-#include "afsim/io/table1_csv.hpp"
+#include "afsim/output/comparison_table.hpp"
+#include "afsim/output/table1_csv.hpp"
 #include "support/afsim_process.hpp"
 #include "support/temp_dir_fixture.hpp"
 

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "afsim/io/comparison_table.hpp"
+#include "afsim/output/comparison_table.hpp"
 #include "support/afsim_process.hpp"
 #include "support/temp_dir_fixture.hpp"
 

@@ -8,7 +8,7 @@
 #include <filesystem>
 #include <thread>
 
-#include "afsim/io/config_loader.hpp"
+#include "afsim/input/config_loader.hpp"
 #include "afsim/study/fidelity.hpp"
 #include "afsim/study/rate_study.hpp"
 

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "afsim/figures/comparison_figures.hpp"
-#include "afsim/io/comparison_table.hpp"
+#include "afsim/output/comparison_table.hpp"
 #include "afsim/study/rate_study.hpp"
 #include "figures/figure_test_support.hpp"
 #include "support/afsim_process.hpp"

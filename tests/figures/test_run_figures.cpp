@@ -1,5 +1,5 @@
 // Tests of render_run_figures: a synthetic run directory (beats.csv and trace.csv in the
-// formats of io/run_output.hpp, beats of known RR on a 1 ms trace grid) and a real
+// formats of output/run_output.hpp, beats of known RR on a 1 ms trace grid) and a real
 // `afsim run` directory are rendered with the real gnuplot; the .dat files must hold the
 // beats and samples of the inputs, and a failure must leave no figures/ directory.
 #include <gtest/gtest.h>
@@ -13,7 +13,7 @@
 
 #include "afsim/figures/gnuplot_script.hpp"
 #include "afsim/figures/run_figures.hpp"
-#include "afsim/io/config_loader.hpp"
+#include "afsim/input/config_loader.hpp"
 #include "afsim/model/parameters.hpp"
 #include "afsim/rhythm/emg_distribution.hpp"
 #include "figures/figure_test_support.hpp"

@@ -20,8 +20,8 @@
 
 #include "afsim/figures/gnuplot_runner.hpp"
 #include "afsim/figures/study_figures.hpp"
-#include "afsim/io/table1_csv.hpp"
 #include "afsim/model/parameters.hpp"
+#include "afsim/output/table1_csv.hpp"
 #include "afsim/rhythm/emg_distribution.hpp"
 #include "afsim/rhythm/random_stream.hpp"
 #include "afsim/rhythm/rr_generator.hpp"

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <vector>
 
-#include "afsim/io/config_loader.hpp"
+#include "afsim/input/config_loader.hpp"
 #include "afsim/model/circulation.hpp"
 #include "afsim/rhythm/beat_schedule.hpp"
 

@@ -19,7 +19,7 @@
 #include <vector>
 
 #include "afsim/analysis/index_catalog.hpp"
-#include "afsim/io/config_loader.hpp"
+#include "afsim/input/config_loader.hpp"
 #include "afsim/simulation/heart_integrator.hpp"
 #include "afsim/simulation/run.hpp"
 

@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "afsim/io/config_loader.hpp"
+#include "afsim/input/config_loader.hpp"
 #include "afsim/model/circulation.hpp"
 #include "afsim/model/valve.hpp"
 #include "afsim/rhythm/beat_schedule.hpp"

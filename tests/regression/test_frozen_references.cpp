@@ -25,9 +25,9 @@
 #include <vector>
 
 #include "afsim/analysis/index_catalog.hpp"
-#include "afsim/io/atomic_file.hpp"
-#include "afsim/io/config_loader.hpp"
+#include "afsim/input/config_loader.hpp"
 #include "afsim/model/circulation.hpp"
+#include "afsim/output/atomic_file.hpp"
 #include "afsim/simulation/run.hpp"
 #include "afsim/version.hpp"
 

@@ -27,7 +27,7 @@
 #include <string>
 #include <vector>
 
-#include "afsim/io/config_loader.hpp"
+#include "afsim/input/config_loader.hpp"
 #include "afsim/model/parameters.hpp"
 #include "afsim/rhythm/af_rr_law.hpp"
 #include "afsim/rhythm/emg_distribution.hpp"

@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "afsim/io/config_loader.hpp"
+#include "afsim/input/config_loader.hpp"
 #include "afsim/simulation/run.hpp"
 
 namespace afsim {

@@ -7,7 +7,7 @@
 #include <memory>
 #include <string>
 
-#include "afsim/io/config_loader.hpp"
+#include "afsim/input/config_loader.hpp"
 #include "afsim/simulation/run.hpp"
 #include "afsim/solver/cvodes_stepper.hpp"
 

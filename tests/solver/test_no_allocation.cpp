@@ -9,7 +9,7 @@
 #include <new>
 #include <vector>
 
-#include "afsim/io/config_loader.hpp"
+#include "afsim/input/config_loader.hpp"
 #include "afsim/rhythm/beat_schedule.hpp"
 #include "afsim/rhythm/rr_generator.hpp"
 #include "afsim/simulation/heart_integrator.hpp"

@@ -10,7 +10,7 @@
 #include <string>
 
 #include "afsim/analysis/index_catalog.hpp"
-#include "afsim/io/config_loader.hpp"
+#include "afsim/input/config_loader.hpp"
 #include "afsim/simulation/run.hpp"
 #include "afsim/solver/one_step_stepper.hpp"
 #include "afsim/solver/rosenbrock_method.hpp"

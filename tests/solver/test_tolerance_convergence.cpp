@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "afsim/analysis/index_catalog.hpp"
-#include "afsim/io/config_loader.hpp"
+#include "afsim/input/config_loader.hpp"
 #include "afsim/simulation/run.hpp"
 
 namespace afsim {

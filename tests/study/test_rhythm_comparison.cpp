@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "afsim/io/config_loader.hpp"
+#include "afsim/input/config_loader.hpp"
 #include "afsim/study/rhythm_comparison.hpp"
 
 namespace afsim {

@@ -9,8 +9,8 @@
 #include <sstream>
 #include <string>
 
-#include "afsim/io/embedded_data.hpp"
-#include "afsim/io/table1_csv.hpp"
+#include "afsim/input/embedded_data.hpp"
+#include "afsim/output/table1_csv.hpp"
 #include "afsim/study/fidelity.hpp"
 
 namespace afsim {

@@ -30,7 +30,7 @@
 #include <filesystem>
 #include <vector>
 
-#include "afsim/io/comparison_table.hpp"
+#include "afsim/output/comparison_table.hpp"
 
 namespace afsim {
 

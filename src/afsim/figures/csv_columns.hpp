@@ -1,6 +1,6 @@
 #pragma once
 // Named numeric columns of afsim's CSV outputs (beats.csv, trace.csv: '#' comment lines, one
-// header line, comma-separated numbers; io/run_output.hpp), read for the figures.
+// header line, comma-separated numbers; output/run_output.hpp), read for the figures.
 #include <filesystem>
 #include <functional>
 #include <string>

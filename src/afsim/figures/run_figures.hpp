@@ -4,7 +4,7 @@
 // <name>.png and <name>.svg next to its data file(s) <name>*.dat and its script <name>.gp.
 //
 // Reads run_dir/beats.csv (columns beat, onset_s, RR_s) and run_dir/trace.csv (t_s, V_lv_ml,
-// P_lv_mmHg), the formats of io/run_output.hpp; writes run_dir/figures/:
+// P_lv_mmHg), the formats of output/run_output.hpp; writes run_dir/figures/:
 //   pv_loops      left ventricular pressure-volume loops (P_lv against V_lv) of every complete
 //                 beat of the trace (at most the first kMaxPvLoopBeats), one colour per beat;
 //                 beat n spans [onset_s, onset_s + RR_s] of its beats.csv row, both ends

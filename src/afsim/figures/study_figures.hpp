@@ -10,8 +10,8 @@
 #include <filesystem>
 #include <vector>
 
-#include "afsim/io/table1_csv.hpp"
 #include "afsim/model/parameters.hpp"
+#include "afsim/output/table1_csv.hpp"
 
 namespace afsim {
 

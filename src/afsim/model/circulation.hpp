@@ -13,6 +13,7 @@
 #include <string_view>
 
 #include "afsim/model/activation.hpp"
+#include "afsim/model/beat_drive.hpp"
 #include "afsim/model/chamber.hpp"
 #include "afsim/model/parameters.hpp"
 #include "afsim/model/valve.hpp"
@@ -83,14 +84,6 @@ constexpr double typical_magnitude(const StateScales& s, std::size_t i) {
 
 /// Names of the states for trace output (e.g. "V_lv_ml", "theta_ao_rad").
 const std::array<std::string_view, kStateCount>& state_names();
-
-/// What the heart does during one beat: timing, contractility and atrial bumps.
-struct BeatDrive {
-  VentricularTiming ventricle;
-  double E_lv_active_mmHg_per_ml = 0;  ///< may vary beat to beat (contractility modulation)
-  AtrialBump atrial_previous;          ///< bump of the previous beat (may wrap into this one)
-  AtrialBump atrial_current;
-};
 
 /// The algebraic quantities of the circuit at one instant (functions of t and the state):
 /// chamber pressures, valve and venous flows, dP_lv/dt, valve gradients, leaflet accelerations.

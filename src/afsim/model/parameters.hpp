@@ -105,7 +105,7 @@ struct RhythmParameters {
   /// resolves it to an absolute path (a relative one against the config file's directory, or
   /// the working directory for --set / --rr-file).
   std::string rr_file;
-  std::string rr_column;  ///< CSV column of the intervals; "" = plain text (io/rr_file.hpp)
+  std::string rr_column;  ///< CSV column of the intervals; "" = plain text (input/rr_file.hpp)
   RrUnit rr_unit = RrUnit::s;
   /// The intervals of rr_file, read by the config loader when kind = recorded (else null).
   /// With it, hr_bpm = 60 / mean RR and simulation.beats = the number of intervals.

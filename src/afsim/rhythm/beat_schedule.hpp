@@ -14,7 +14,7 @@
 #include <cstdint>
 #include <memory>
 
-#include "afsim/model/circulation.hpp"
+#include "afsim/model/beat_drive.hpp"
 #include "afsim/model/parameters.hpp"
 #include "afsim/rhythm/rr_generator.hpp"
 

@@ -1,12 +1,11 @@
 #pragma once
-// A recorded RR series: the intervals of an RR file (io/rr_file.hpp) in s, where they came
+// A recorded RR series: the intervals of an RR file (input/rr_file.hpp) in s, where they came
 // from (path, SHA-256 and size of the file, so that a run can be reproduced), and their
 // statistics. RhythmKind::recorded plays it back (RecordedRrGenerator, rr_generator.hpp).
 //
-// Statistics as analysis/running_stats.hpp (Welford): mean, sample SD (n - 1 denominator; NaN
-// for one interval), cv = SD / mean, min, max.
+// The statistics are computed where a series is made (input/rr_file.hpp, rr_series_statistics):
+// mean, sample SD (n - 1 denominator; NaN for one interval), cv = SD / mean, min, max.
 #include <cstdint>
-#include <span>
 #include <string>
 #include <vector>
 
@@ -20,9 +19,6 @@ struct RrSeriesStatistics {
   double min_s = 0;
   double max_s = 0;
 };
-
-/// Statistics of `rr_s` (NaN mean, SD, cv, min and max for an empty span).
-RrSeriesStatistics rr_series_statistics(std::span<const double> rr_s);
 
 struct RrSeries {
   std::string source;  ///< the file (as resolved by the config loader) or another source name

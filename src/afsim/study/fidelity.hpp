@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "afsim/io/table1_csv.hpp"
+#include "afsim/output/table1_csv.hpp"
 
 namespace afsim {
 

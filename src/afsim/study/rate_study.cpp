@@ -9,8 +9,8 @@
 #include <sstream>
 #include <thread>
 
-#include "afsim/io/config_loader.hpp"
-#include "afsim/io/run_output.hpp"
+#include "afsim/input/config_loader.hpp"
+#include "afsim/output/run_output.hpp"
 
 namespace afsim {
 

@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "afsim/io/table1_csv.hpp"
 #include "afsim/model/parameters.hpp"
+#include "afsim/output/table1_csv.hpp"
 #include "afsim/simulation/run.hpp"
 
 namespace afsim {

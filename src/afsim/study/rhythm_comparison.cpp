@@ -3,7 +3,7 @@
 #include <chrono>
 #include <stdexcept>
 
-#include "afsim/io/config_loader.hpp"
+#include "afsim/input/config_loader.hpp"
 
 namespace afsim {
 

@@ -16,8 +16,8 @@
 #include <functional>
 #include <vector>
 
-#include "afsim/io/comparison_table.hpp"
 #include "afsim/model/parameters.hpp"
+#include "afsim/output/comparison_table.hpp"
 #include "afsim/study/rate_study.hpp"
 
 namespace afsim {

@@ -2,8 +2,8 @@
 
 #include <sstream>
 
-#include "afsim/io/atomic_file.hpp"
-#include "afsim/io/run_output.hpp"
+#include "afsim/output/atomic_file.hpp"
+#include "afsim/output/run_output.hpp"
 #include "afsim/version.hpp"
 
 namespace afsim {

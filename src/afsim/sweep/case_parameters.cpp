@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <sstream>
 
-#include "afsim/io/rr_file.hpp"
+#include "afsim/input/rr_file.hpp"
 
 namespace afsim {
 

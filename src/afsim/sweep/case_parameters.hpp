@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "afsim/io/config_loader.hpp"
+#include "afsim/input/config_loader.hpp"
 #include "afsim/model/parameters.hpp"
 #include "afsim/sweep/design.hpp"
 

@@ -26,7 +26,7 @@
 #include <string_view>
 #include <vector>
 
-#include "afsim/io/config_loader.hpp"
+#include "afsim/input/config_loader.hpp"
 
 namespace afsim {
 

@@ -9,7 +9,7 @@
 
 #include "afsim/analysis/index_catalog.hpp"
 #include "afsim/figures/gnuplot_runner.hpp"
-#include "afsim/io/atomic_file.hpp"
+#include "afsim/output/atomic_file.hpp"
 #include "afsim/sweep/cases_table.hpp"
 
 namespace afsim {

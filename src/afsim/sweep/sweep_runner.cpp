@@ -10,9 +10,9 @@
 #include <thread>
 
 #include "afsim/analysis/index_catalog.hpp"
-#include "afsim/io/atomic_file.hpp"
-#include "afsim/io/rr_file.hpp"
-#include "afsim/io/run_output.hpp"
+#include "afsim/input/rr_file.hpp"
+#include "afsim/output/atomic_file.hpp"
+#include "afsim/output/run_output.hpp"
 #include "afsim/sweep/case_parameters.hpp"
 #include "afsim/sweep/cases_table.hpp"
 #include "afsim/version.hpp"

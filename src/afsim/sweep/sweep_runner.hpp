@@ -21,7 +21,7 @@
 #include <string>
 #include <vector>
 
-#include "afsim/io/config_loader.hpp"
+#include "afsim/input/config_loader.hpp"
 #include "afsim/simulation/run.hpp"
 #include "afsim/sweep/design.hpp"
 

@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "afsim/io/config_loader.hpp"
+#include "afsim/input/config_loader.hpp"
 #include "afsim/model/parameter_schema.hpp"
 #include "afsim/model/parameters.hpp"
 #include "support/temp_dir_fixture.hpp"

@@ -1,11 +1,11 @@
-// compare.csv (io/comparison_table.hpp): the relative difference, the CSV round trip, its
+// compare.csv (output/comparison_table.hpp): the relative difference, the CSV round trip, its
 // header, and errors naming the line.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <stdexcept>
 
-#include "afsim/io/comparison_table.hpp"
+#include "afsim/output/comparison_table.hpp"
 
 namespace afsim {
 namespace {

@@ -1,15 +1,19 @@
-#include "afsim/io/rr_file.hpp"
+#include "afsim/input/rr_file.hpp"
 
 #include <openssl/evp.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <system_error>
+
+#include "afsim/analysis/running_stats.hpp"
 
 namespace afsim {
 
@@ -261,6 +265,24 @@ class Parser {
 std::vector<double> parse_rr_text(std::string_view text, std::string_view source,
                                   const RrFileFormat& format) {
   return Parser(source, format).parse(text);
+}
+
+RrSeriesStatistics rr_series_statistics(std::span<const double> rr_s) {
+  RunningStats stats;
+  double lo = std::numeric_limits<double>::quiet_NaN(), hi = lo;
+  for (const double rr : rr_s) {
+    stats.add(rr);
+    lo = stats.count() == 1 ? rr : std::min(lo, rr);
+    hi = stats.count() == 1 ? rr : std::max(hi, rr);
+  }
+  RrSeriesStatistics out;
+  out.count = stats.count();
+  out.mean_s = stats.mean();
+  out.sd_s = stats.sd();
+  out.cv = out.sd_s / out.mean_s;
+  out.min_s = lo;
+  out.max_s = hi;
+  return out;
 }
 
 RrSeries make_rr_series(std::string_view bytes, std::string source, const RrFileFormat& format) {

@@ -10,7 +10,7 @@
 // parameters_to_toml writes the resolved value. An explicit "angle" with ideal valves is an error.
 //
 // Recorded rhythm (rhythm.kind = "recorded", README "Recorded RR series"): rhythm.rr_file names
-// a file of RR intervals (io/rr_file.hpp), resolved to an absolute path (a relative path against
+// a file of RR intervals (input/rr_file.hpp), resolved to an absolute path (a relative path against
 // the directory of the config file that gives it; given by --set, against the working
 // directory). The loader reads it into rhythm.recorded and sets from it rhythm.hr_bpm = 60 /
 // mean RR (whatever the layers said) and simulation.beats = the number of intervals: a

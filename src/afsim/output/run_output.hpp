@@ -16,7 +16,7 @@
 #include <ostream>
 #include <string>
 
-#include "afsim/io/atomic_file.hpp"
+#include "afsim/output/atomic_file.hpp"
 #include "afsim/simulation/run.hpp"
 
 namespace afsim {

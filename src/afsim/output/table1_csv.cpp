@@ -1,11 +1,11 @@
-#include "afsim/io/table1_csv.hpp"
+#include "afsim/output/table1_csv.hpp"
 
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
 
-#include "afsim/io/csv_cells.hpp"
-#include "afsim/io/embedded_data.hpp"
+#include "afsim/input/embedded_data.hpp"
+#include "afsim/output/csv_cells.hpp"
 
 namespace afsim {
 

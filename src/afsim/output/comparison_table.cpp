@@ -1,11 +1,11 @@
-#include "afsim/io/comparison_table.hpp"
+#include "afsim/output/comparison_table.hpp"
 
 #include <cmath>
 #include <iomanip>
 #include <sstream>
 #include <stdexcept>
 
-#include "afsim/io/csv_cells.hpp"
+#include "afsim/output/csv_cells.hpp"
 
 namespace afsim {
 

@@ -1,4 +1,4 @@
-#include "afsim/io/csv_cells.hpp"
+#include "afsim/output/csv_cells.hpp"
 
 #include <charconv>
 #include <cmath>

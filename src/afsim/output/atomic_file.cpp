@@ -1,4 +1,4 @@
-#include "afsim/io/atomic_file.hpp"
+#include "afsim/output/atomic_file.hpp"
 
 #include <unistd.h>
 

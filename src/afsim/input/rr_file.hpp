@@ -26,11 +26,12 @@
 // that are not printable ASCII are shown as \xHH, long fields are shortened).
 #include <cstddef>
 #include <filesystem>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
 
-#include "afsim/io/config_loader.hpp"
+#include "afsim/input/config_loader.hpp"
 #include "afsim/model/parameters.hpp"
 #include "afsim/rhythm/rr_series.hpp"
 
@@ -64,6 +65,10 @@ std::vector<double> parse_rr_text(std::string_view text, std::string_view source
 /// The series of an RR file's contents `bytes`: its intervals (parse_rr_text), their
 /// statistics, the SHA-256 and size of `bytes`. Throws RrFileError.
 RrSeries make_rr_series(std::string_view bytes, std::string source, const RrFileFormat& format);
+
+/// Statistics of `rr_s` (Welford, analysis/running_stats.hpp; NaN mean, SD, cv, min and max for
+/// an empty span).
+RrSeriesStatistics rr_series_statistics(std::span<const double> rr_s);
 
 /// The contents of the RR file at `path`. Throws RrFileError if it is not a readable regular
 /// file.

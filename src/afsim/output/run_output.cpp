@@ -1,4 +1,4 @@
-#include "afsim/io/run_output.hpp"
+#include "afsim/output/run_output.hpp"
 
 #include <cmath>
 #include <sstream>

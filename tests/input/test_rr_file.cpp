@@ -1,4 +1,4 @@
-// The RR-file parser (io/rr_file.hpp): plain text, ann2rr -V's two columns, CSV with a named
+// The RR-file parser (input/rr_file.hpp): plain text, ann2rr -V's two columns, CSV with a named
 // column, s and ms, comments and blank lines; every class of bad line with its exact message;
 // the series' statistics and SHA-256; reading a file.
 #include <gtest/gtest.h>
@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "afsim/io/rr_file.hpp"
+#include "afsim/input/rr_file.hpp"
 #include "support/temp_dir_fixture.hpp"
 
 namespace afsim {

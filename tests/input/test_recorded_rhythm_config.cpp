@@ -10,8 +10,8 @@
 #include <initializer_list>
 #include <string>
 
-#include "afsim/io/config_loader.hpp"
-#include "afsim/io/rr_file.hpp"
+#include "afsim/input/config_loader.hpp"
+#include "afsim/input/rr_file.hpp"
 #include "afsim/rhythm/rr_series.hpp"
 #include "support/temp_dir_fixture.hpp"
 

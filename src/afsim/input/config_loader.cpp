@@ -1,4 +1,4 @@
-#include "afsim/io/config_loader.hpp"
+#include "afsim/input/config_loader.hpp"
 
 #include <toml++/toml.h>
 
@@ -14,8 +14,8 @@
 #include <type_traits>
 #include <variant>
 
-#include "afsim/io/embedded_data.hpp"
-#include "afsim/io/rr_file.hpp"
+#include "afsim/input/embedded_data.hpp"
+#include "afsim/input/rr_file.hpp"
 #include "afsim/model/parameter_schema.hpp"
 #include "afsim/rhythm/af_rr_law.hpp"
 #include "afsim/rhythm/rr_series.hpp"
