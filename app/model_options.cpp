@@ -1,10 +1,10 @@
 #include "model_options.hpp"
 
 #include "afsim/input/config_loader.hpp"
+#include "afsim/input/run_shortcuts.hpp"
 #include "afsim/model/parameter_schema.hpp"
 #include "afsim/rhythm/rr_generator.hpp"
 #include "afsim/rhythm/rr_series.hpp"
-#include "afsim/sweep/case_parameters.hpp"
 
 namespace afsim::app {
 
@@ -63,15 +63,15 @@ void ModelOptions::add_to(CLI::App* cmd, bool with_hr, bool with_rhythm, bool wi
       ->needs(rr);
 }
 
-Parameters ModelOptions::resolve() const {
+ConfigRequest ModelOptions::request() const {
   ConfigRequest req;
   req.preset = preset;
   if (config) req.file = *config;
-  req.overrides = set;
-  // Command-line shortcuts are --set overrides, so they go through the same validation; the
-  // translation is the one `afsim sweep` uses for its cases (sweep/case_parameters.hpp).
+  req.overrides.assign(set.begin(), set.end());
   append_run_shortcuts(req, {rhythm, hr_bpm, beats, transient, seed, rr_file, rr_column, rr_unit});
-  return load_parameters(req);
+  return req;
 }
+
+Parameters ModelOptions::resolve() const { return load_parameters(request()); }
 
 }  // namespace afsim::app

@@ -1,14 +1,15 @@
 #pragma once
 // The options every command that builds a parameter set shares (--preset, --config, --set,
 // --rhythm, --hr, --beats, --transient, --seed, --rr-file, --rr-column, --rr-unit) and their
-// resolution into Parameters through the config loader, so a command-line shortcut is
-// validated exactly as the key it stands for.
+// resolution into a ConfigRequest and Parameters through the config loader, so a command-line
+// shortcut is validated exactly as the key it stands for.
 #include <CLI/CLI.hpp>
 #include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "afsim/input/config_loader.hpp"
 #include "afsim/model/parameters.hpp"
 
 namespace afsim::app {
@@ -34,7 +35,10 @@ struct ModelOptions {
   /// The --rr-file option after add_to (null without it), for a command's own exclusions.
   CLI::Option* rr_file_option = nullptr;
 
-  /// The parameter set: the preset or config, then the --set overrides, then the shortcuts.
+  /// The request: the preset or config, then the --set overrides, then the shortcuts as typed
+  /// overrides (input/run_shortcuts.hpp), so each is validated as the key it stands for.
+  ConfigRequest request() const;
+  /// The parameter set of request().
   Parameters resolve() const;
 };
 

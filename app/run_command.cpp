@@ -19,7 +19,7 @@ namespace afsim::app {
 namespace {
 
 void print_summary(const RunSummary& s, const Parameters& p) {
-  std::cout << "afsim run: " << p.preset << ", " << to_string(p.rhythm.kind) << " at "
+  std::cout << "afsim run: " << p.name << ", " << to_string(p.rhythm.kind) << " at "
             << p.rhythm.hr_bpm << " bpm, " << s.beats << " beats after " << s.transient_beats
             << " transient, seed " << p.simulation.seed << ", " << std::fixed
             << std::setprecision(2) << s.wall_seconds << " s\n";

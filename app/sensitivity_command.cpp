@@ -63,11 +63,8 @@ struct SensitivityCommand {
     }
     spec = spec_from_options();
     SweepPlan p;
-    p.base.preset = model.preset;
-    if (model.config) p.base.file = std::filesystem::absolute(*model.config);
-    p.base.overrides = model.set;
-    append_run_shortcuts(p.base, {model.rhythm, model.hr_bpm, model.beats, model.transient,
-                                  model.seed, std::nullopt, std::nullopt, std::nullopt});
+    p.base = model.request();
+    if (p.base.file) p.base.file = std::filesystem::absolute(*p.base.file);
     load_parameters(p.base);
     p.out = out;
     p.design = sensitivity_design(spec);

@@ -64,13 +64,10 @@ class SweepBar {
   std::chrono::steady_clock::time_point last_{};
 };
 
+/// The options' request, with an absolute config path (cases may run in other processes).
 ConfigRequest base_request(const ModelOptions& m) {
-  ConfigRequest req;
-  req.preset = m.preset;
-  if (m.config) req.file = std::filesystem::absolute(*m.config);
-  req.overrides = m.set;
-  append_run_shortcuts(
-      req, {m.rhythm, m.hr_bpm, m.beats, m.transient, m.seed, m.rr_file, m.rr_column, m.rr_unit});
+  ConfigRequest req = m.request();
+  if (req.file) req.file = std::filesystem::absolute(*req.file);
   return req;
 }
 

@@ -18,6 +18,7 @@
 #include "afsim/input/config_loader.hpp"
 #include "afsim/input/embedded_data.hpp"
 #include "afsim/input/rr_file.hpp"
+#include "afsim/input/run_shortcuts.hpp"
 #include "afsim/model/parameter_schema.hpp"
 #include "afsim/output/run_output.hpp"
 #include "afsim/rhythm/rr_series.hpp"
@@ -31,14 +32,6 @@ namespace {
 constexpr const char* kArraySource = "<rr array>";
 
 /// "rhythm.hr_bpm = 90.0": the CLI's --hr override, a TOML float with every digit.
-std::string hr_override(double hr_bpm) {
-  std::ostringstream os;
-  os.precision(17);
-  os << "rhythm.hr_bpm = " << hr_bpm;
-  if (os.str().find_first_of(".eE", 15) == std::string::npos) os << ".0";
-  return os.str();
-}
-
 std::string number_text(double v) {
   std::ostringstream os;
   os.precision(6);
@@ -134,14 +127,10 @@ Parameters resolve_parameters(const ModelArgs& a) {
   }
   ConfigRequest req;
   req.preset = a.preset;
-  req.overrides = a.overrides;
-  // Command-line shortcuts are overrides, so they go through the same validation.
-  if (a.rhythm) req.overrides.push_back("rhythm.kind = \"" + *a.rhythm + "\"");
-  if (a.hr_bpm) req.overrides.push_back(hr_override(*a.hr_bpm));
-  if (a.beats) req.overrides.push_back("simulation.beats = " + std::to_string(*a.beats));
-  if (a.transient)
-    req.overrides.push_back("simulation.transient_beats = " + std::to_string(*a.transient));
-  if (a.seed) req.overrides.push_back("simulation.seed = " + std::to_string(*a.seed));
+  req.overrides.assign(a.overrides.begin(), a.overrides.end());
+  // The keywords are the CLI's shortcuts: typed overrides, validated as their keys.
+  append_run_shortcuts(req, {a.rhythm, a.hr_bpm, a.beats, a.transient, a.seed, std::nullopt,
+                             std::nullopt, std::nullopt});
   Parameters p = load_parameters(req);
   if (a.rr_s) use_recorded_series(p, array_series(*a.rr_s));
   return p;

@@ -59,7 +59,7 @@ std::vector<std::pair<std::string, std::size_t>> toml_keys(const std::vector<std
 
 ConfigRequest with_overrides(std::initializer_list<std::string> overrides) {
   ConfigRequest r;
-  r.overrides = overrides;
+  r.overrides.assign(overrides.begin(), overrides.end());
   return r;
 }
 
@@ -130,7 +130,7 @@ class ConfigLoader : public testing_support::TempDirFixture {
                                   std::initializer_list<std::string> needles) {
     try {
       const Parameters p = load_parameters(req);
-      ADD_FAILURE() << "no ConfigError; loaded preset '" << p.preset << "'";
+      ADD_FAILURE() << "no ConfigError; loaded preset '" << p.name << "'";
       return {};
     } catch (const ConfigError& e) {
       const std::string msg = e.what();
@@ -150,7 +150,7 @@ class ConfigLoader : public testing_support::TempDirFixture {
 
 TEST_F(ConfigLoader, EmptyRequestIsTheAfPreset) {
   const Parameters p = load_parameters(ConfigRequest{});
-  EXPECT_EQ(p.preset, "anselmino2015-af");
+  EXPECT_EQ(p.name, "anselmino2015-af");
   EXPECT_EQ(parameters_to_toml(p),
             parameters_to_toml(load_parameters(with_preset("anselmino2015-af"))));
   EXPECT_EQ(p.rhythm.kind, RhythmKind::af);
@@ -171,7 +171,7 @@ TEST_F(ConfigLoader, EveryPresetLoadsAndValidates) {
     SCOPED_TRACE(name);
     Parameters p;
     ASSERT_NO_THROW(p = load_parameters(with_preset(name)));
-    EXPECT_EQ(p.preset, name);
+    EXPECT_EQ(p.name, name);
     EXPECT_NO_THROW(validate_parameters(p));
     // The repository file loads as a --config too (same text as the embedded copy).
     ConfigRequest r;
@@ -193,7 +193,7 @@ TEST_F(ConfigLoader, AfPresetFileIsComplete) {
 TEST_F(ConfigLoader, NsrChainResolvesOntoAfPreset) {
   const Parameters af = load_parameters(with_preset("anselmino2015-af"));
   const Parameters nsr = load_parameters(with_preset("nsr"));
-  EXPECT_EQ(nsr.preset, "nsr");
+  EXPECT_EQ(nsr.name, "nsr");
   EXPECT_EQ(nsr.rhythm.kind, RhythmKind::nsr);
   EXPECT_TRUE(nsr.activation.atria_active);
   EXPECT_FALSE(af.activation.atria_active);
@@ -251,12 +251,12 @@ TEST_F(ConfigLoader, UserFileWithNsrBaseInheritsNsrKeys) {
   EXPECT_DOUBLE_EQ(p.rhythm.hr_bpm, 90.0);
   EXPECT_DOUBLE_EQ(p.rhythm.nsr_cv, nsr.rhythm.nsr_cv);
   EXPECT_DOUBLE_EQ(p.heart.lv.E_active_mmHg_per_ml, nsr.heart.lv.E_active_mmHg_per_ml);
-  EXPECT_EQ(p.preset, "nsr");
+  EXPECT_EQ(p.name, "nsr");
 }
 
 TEST_F(ConfigLoader, UserFileNameOverridesPresetName) {
   const Parameters p = load_parameters(file_request("base = \"nsr\"\nname = \"patient-7\"\n"));
-  EXPECT_EQ(p.preset, "patient-7");
+  EXPECT_EQ(p.name, "patient-7");
   EXPECT_EQ(p.rhythm.kind, RhythmKind::nsr);
 }
 
@@ -305,7 +305,7 @@ TEST_F(ConfigLoader, ParametersToTomlRoundTripsExactly) {
     EXPECT_EQ(dump.find("base"), std::string::npos);
     const Parameters back = load_parameters(file_request(dump));
     EXPECT_EQ(parameters_to_toml(back), dump);
-    EXPECT_EQ(back.preset, name);
+    EXPECT_EQ(back.name, name);
   }
 }
 
@@ -335,7 +335,7 @@ TEST_F(ConfigLoader, ParametersToTomlEscapesTheName) {
     const std::string dump = parameters_to_toml(p);
     Parameters back;
     ASSERT_NO_THROW(back = load_parameters(file_request(dump))) << dump;
-    EXPECT_EQ(back.preset, p.preset);
+    EXPECT_EQ(back.name, p.name);
     EXPECT_EQ(parameters_to_toml(back), dump);
   }
   const Parameters q = load_parameters(file_request("base = \"nsr\"\nname = 'a\"b\\c'\n"));
@@ -792,7 +792,7 @@ TEST_F(ConfigLoader, TextLoadsLikeTheSameFile) {
   EXPECT_EQ(parameters_to_toml(from_text), parameters_to_toml(from_file));
   EXPECT_DOUBLE_EQ(from_text.rhythm.hr_bpm, 95.0);
   // Without base or name the source name stands for the file name, as the path does.
-  EXPECT_EQ(load_parameters_from_text(parameters_to_toml(from_text), "x.toml").preset, "nsr");
+  EXPECT_EQ(load_parameters_from_text(parameters_to_toml(from_text), "x.toml").name, "nsr");
   ConfigRequest p;
   p.preset = "nsr";
   EXPECT_EQ(load_parameters_from_text("[rhythm]\nhr_bpm = 80.0\n", "x.toml", p).rhythm.kind,
@@ -884,7 +884,7 @@ TEST_F(ConfigLoader, EveryExampleConfigLoads) {
     r.file = e.path();
     Parameters p;
     ASSERT_NO_THROW(p = load_parameters(r));
-    EXPECT_EQ(p.preset, e.path().stem().string()) << "example's name = should match its file";
+    EXPECT_EQ(p.name, e.path().stem().string()) << "example's name = should match its file";
     // Loading the resolved dump back gives the same set.
     const std::string dump = parameters_to_toml(p);
     EXPECT_EQ(parameters_to_toml(load_parameters(file_request(dump))), dump);

@@ -32,7 +32,7 @@ constexpr double kRelativeVolumeTolerance = 1e-8;
 Parameters load(const std::string& preset, std::vector<std::string> overrides = {}) {
   ConfigRequest req;
   req.preset = preset;
-  req.overrides = std::move(overrides);
+  req.overrides.assign(overrides.begin(), overrides.end());
   return load_parameters(req);
 }
 
@@ -61,7 +61,7 @@ VolumeRun run_and_check_volume(const Parameters& p, int beats) {
         std::fmax(out.max_relative_drift_after_beat0, std::fabs(v - after_beat0) / after_beat0);
     ++out.beats_checked;
     EXPECT_LT(rel, kRelativeVolumeTolerance)
-        << p.preset << ": beat " << b << " ends with V_tot = " << v << " ml, initially "
+        << p.name << ": beat " << b << " ends with V_tot = " << v << " ml, initially "
         << out.initial_ml << " ml";
   }
   return out;

@@ -70,7 +70,7 @@ TEST(AnalyticJacobian, MatchesFiniteDifferencesAlongARun) {
   for (const auto& cs : cases) {
     ConfigRequest req;
     req.preset = "anselmino2015-af";
-    req.overrides = cs.overrides;
+    req.overrides.assign(cs.overrides.begin(), cs.overrides.end());
     const Parameters p = load_parameters(req);
     const Circulation c(p);
     BeatSchedule sched(p, make_rr_generator(p.rhythm, 3, 0));

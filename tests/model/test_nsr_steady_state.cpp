@@ -35,7 +35,7 @@ constexpr std::int64_t kMaxSteadyStateBeat = kTransient + kCollected;
 Parameters load(const std::string& preset, std::vector<std::string> overrides) {
   ConfigRequest req;
   req.preset = preset;
-  req.overrides = std::move(overrides);
+  req.overrides.assign(overrides.begin(), overrides.end());
   req.overrides.push_back("simulation.transient_beats = " + std::to_string(kTransient));
   req.overrides.push_back("simulation.beats = " + std::to_string(kCollected));
   return load_parameters(req);

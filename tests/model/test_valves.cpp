@@ -50,7 +50,7 @@ IdealValve ideal_valve() { return IdealValve::from(mitral_parameters(), kDelta);
 Parameters load(const std::string& preset, std::vector<std::string> overrides = {}) {
   ConfigRequest req;
   req.preset = preset;
-  req.overrides = std::move(overrides);
+  req.overrides.assign(overrides.begin(), overrides.end());
   return load_parameters(req);
 }
 

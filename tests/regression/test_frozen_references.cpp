@@ -101,7 +101,7 @@ class TraceRecorder final : public TraceSink {
 Parameters case_parameters(const Case& c, const Method& m) {
   ConfigRequest req;
   req.preset = c.preset;
-  req.overrides = c.overrides;
+  req.overrides.assign(c.overrides.begin(), c.overrides.end());
   req.overrides.push_back("simulation.transient_beats = " + std::to_string(kTransientBeats));
   req.overrides.push_back("simulation.beats = " + std::to_string(kCollectedBeats));
   for (const auto& o : m.overrides) req.overrides.push_back(o);

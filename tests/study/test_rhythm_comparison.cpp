@@ -14,7 +14,7 @@ namespace {
 Parameters preset(const char* name, std::vector<std::string> overrides = {}) {
   ConfigRequest req;
   req.preset = name;
-  req.overrides = std::move(overrides);
+  req.overrides.assign(overrides.begin(), overrides.end());
   return load_parameters(req);
 }
 

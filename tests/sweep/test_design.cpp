@@ -90,7 +90,7 @@ TEST(CaseParameters, ColumnsOverrideTheBaseRequest) {
   EXPECT_EQ(p.simulation.seed, 7u);
   EXPECT_EQ(p.simulation.beats, 12);
   EXPECT_EQ(p.heart.lv.E_active_mmHg_per_ml, 3.25);
-  EXPECT_EQ(p.preset, "nsr");
+  EXPECT_EQ(p.name, "nsr");
   // The fingerprint tells the parameter sets apart.
   ConfigRequest other = base;
   other.overrides.push_back("heart.lv.V0_ml = 6.0");

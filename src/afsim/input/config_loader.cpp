@@ -458,7 +458,7 @@ std::vector<std::string> parameter_keys() {
 
 std::string parameters_to_toml(const Parameters& p) {
   TomlWriter w;
-  w.os << "# afsim resolved parameter set\nname = " << basic_string(p.preset) << '\n';
+  w.os << "# afsim resolved parameter set\nname = " << basic_string(p.name) << '\n';
   visit_parameters(p, w);
   return w.os.str();
 }
@@ -521,7 +521,16 @@ Parameters load_layers(const ConfigRequest& req, std::optional<std::string_view>
   FlatConfig cfg;
   if (base) cfg = resolve_preset(*base);
   for (auto& [k, v] : file_layer) cfg[k] = v;
-  for (const auto& o : req.overrides) {
+  for (const auto& typed_or_text : req.overrides) {
+    if (typed_or_text.typed()) {
+      Value v;
+      v.v = typed_or_text.value;
+      v.origin = typed_or_text.origin;
+      user_keys.insert(typed_or_text.key);
+      cfg[typed_or_text.key] = std::move(v);
+      continue;
+    }
+    const std::string& o = typed_or_text.text;
     if (o.find('=') == std::string::npos)
       throw ConfigError("--set '" + o + "': expected KEY=VALUE, e.g. rhythm.hr_bpm=90");
     FlatConfig layer = parse_toml(o, "--set '" + o + "'");
@@ -556,9 +565,9 @@ Parameters load_layers(const ConfigRequest& req, std::optional<std::string_view>
       if (c < 0x20 || c == 0x7f)
         throw ConfigError(it->second.origin +
                           ": key 'name' must be one line without control characters");
-    p.preset = *name;
+    p.name = *name;
   } else {
-    p.preset = base.value_or(file_name);
+    p.name = base.value_or(file_name);
   }
   if (p.rhythm.kind == RhythmKind::recorded && !p.rhythm.rr_file.empty())
     load_recorded_rhythm(p, cfg, user_keys.count("simulation.beats") > 0, req.read_rr_file);

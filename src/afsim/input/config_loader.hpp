@@ -2,7 +2,8 @@
 // Builds a complete, validated Parameters from TOML layers:
 //   1. a base: the file's `base = "<preset>"`, else the --preset name, else none;
 //   2. the config file itself (if any);
-//   3. `--set key=value` overrides (each a one-line TOML document, e.g. "rhythm.hr_bpm = 90").
+//   3. overrides: `--set key=value` (each a one-line TOML document, e.g. "rhythm.hr_bpm = 90")
+//      and typed command-line shortcuts (ConfigOverride), in order.
 // Every key of the schema must end up defined exactly; unknown keys, wrong types and values
 // outside their range are errors (ConfigError) naming the file, line and key.
 // simulation.closure = "auto" is resolved here, after every key is read: "angle" with
@@ -17,12 +18,15 @@
 // simulation.beats given by the config file or an override (not the preset) must be that
 // number. A non-empty rr_file with another kind, and kind = "recorded" without rr_file, are
 // errors.
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
+#include <variant>
 #include <vector>
 
 #include "afsim/model/parameters.hpp"
@@ -34,10 +38,30 @@ class ConfigError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// One override of a configuration key, applied after the base and the config file, in the
+/// order given. Either TOML text as `--set` passes it (one line, "rhythm.hr_bpm = 90"), or a
+/// typed value with the name of the option that gave it (a command-line shortcut such as
+/// `--hr`, input/run_shortcuts.hpp), which is validated exactly as the key without being printed
+/// and parsed again; messages then start with that name ("--hr: key 'rhythm.hr_bpm' ...").
+struct ConfigOverride {
+  using Value = std::variant<double, std::int64_t, bool, std::string>;
+  ConfigOverride(std::string toml_text) : text(std::move(toml_text)) {}  // NOLINT: --set text
+  ConfigOverride(const char* toml_text) : text(toml_text) {}             // NOLINT: --set text
+  ConfigOverride(std::string key_, Value value_, std::string origin_)
+      : key(std::move(key_)), value(std::move(value_)), origin(std::move(origin_)) {}
+  bool typed() const { return text.empty(); }
+  bool operator==(const ConfigOverride&) const = default;
+
+  std::string text;    ///< the TOML line of a --set override; empty for a typed one
+  std::string key;     ///< typed: the dotted key
+  Value value;         ///< typed: its value
+  std::string origin;  ///< typed: what gave it, for messages ("--hr")
+};
+
 struct ConfigRequest {
   std::optional<std::string> preset;          ///< --preset NAME
   std::optional<std::filesystem::path> file;  ///< --config FILE
-  std::vector<std::string> overrides;         ///< --set KEY=VALUE, in order
+  std::vector<ConfigOverride> overrides;      ///< --set KEY=VALUE and shortcuts, in order
   /// Reads the bytes of rhythm.rr_file (the resolved path); empty: from the file system
   /// (read_rr_file_bytes). Lets the fuzz target load recorded rhythms without touching files.
   std::function<std::string(const std::filesystem::path&)> read_rr_file;

@@ -157,7 +157,9 @@ struct SimulationParameters {
 };
 
 struct Parameters {
-  std::string preset;  ///< name of the preset this set started from
+  /// The set's name, for provenance: the config's `name` key, else the preset it is based on,
+  /// else the config file's path (output files call it "preset").
+  std::string name;
   HeartParameters heart;
   ValveSetParameters valves;
   CircuitParameters systemic, pulmonary;

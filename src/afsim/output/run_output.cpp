@@ -58,7 +58,7 @@ void write_number(std::ostream& os, double v) {
 
 nlohmann::json parameters_to_json(const Parameters& p) {
   nlohmann::json j = nlohmann::json::object();
-  j["name"] = p.preset;
+  j["name"] = p.name;
   JsonWriter w{j};
   visit_parameters(p, w);
   return j;
@@ -79,7 +79,7 @@ nlohmann::json recorded_rr_to_json(const RrSeries& r) {
 
 std::string csv_provenance(const Parameters& p) {
   std::ostringstream os;
-  os << "# afsim " << kVersion << " preset=" << p.preset << " seed=" << p.simulation.seed
+  os << "# afsim " << kVersion << " preset=" << p.name << " seed=" << p.simulation.seed
      << " rhythm=" << to_string(p.rhythm.kind) << " hr_bpm=" << p.rhythm.hr_bpm << "\n";
   if (p.rhythm.recorded)
     os << "# recorded_rr=" << recorded_rr_to_json(*p.rhythm.recorded).dump() << "\n";
@@ -90,7 +90,7 @@ std::string csv_provenance(const Parameters& p) {
 nlohmann::json summary_to_json(const RunSummary& s, const Parameters& p) {
   nlohmann::json j;
   j["version"] = kVersion;
-  j["preset"] = p.preset;
+  j["preset"] = p.name;
   j["seed"] = p.simulation.seed;
   j["rhythm"] = to_string(p.rhythm.kind);
   j["hr_bpm"] = p.rhythm.hr_bpm;

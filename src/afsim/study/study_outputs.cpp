@@ -10,7 +10,7 @@ namespace afsim {
 
 std::string study_provenance(const std::string& command, const Parameters& base) {
   std::ostringstream prov;
-  prov << "afsim " << kVersion << ' ' << command << ": preset=" << base.preset
+  prov << "afsim " << kVersion << ' ' << command << ": preset=" << base.name
        << " rhythm=" << to_string(base.rhythm.kind) << " beats=" << base.simulation.beats
        << " transient=" << base.simulation.transient_beats << " seed=" << base.simulation.seed;
   return prov.str();
@@ -32,7 +32,7 @@ nlohmann::json common_json(const Parameters& base, const std::vector<double>& hr
                            double wall_seconds) {
   nlohmann::json j;
   j["version"] = kVersion;
-  j["preset"] = base.preset;
+  j["preset"] = base.name;
   j["seed"] = base.simulation.seed;
   j["beats"] = base.simulation.beats;
   j["transient_beats"] = base.simulation.transient_beats;

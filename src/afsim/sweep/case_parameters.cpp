@@ -1,32 +1,10 @@
 #include "afsim/sweep/case_parameters.hpp"
 
 #include <algorithm>
-#include <sstream>
 
 #include "afsim/input/rr_file.hpp"
 
 namespace afsim {
-
-void append_run_shortcuts(ConfigRequest& req, const RunShortcuts& s) {
-  if (s.rhythm) req.overrides.push_back("rhythm.kind = \"" + *s.rhythm + "\"");
-  if (s.hr_bpm) {
-    std::ostringstream os;
-    os.precision(17);
-    os << "rhythm.hr_bpm = " << *s.hr_bpm;
-    if (os.str().find_first_of(".eE", 15) == std::string::npos) os << ".0";
-    req.overrides.push_back(os.str());
-  }
-  if (s.beats) req.overrides.push_back("simulation.beats = " + std::to_string(*s.beats));
-  if (s.transient)
-    req.overrides.push_back("simulation.transient_beats = " + std::to_string(*s.transient));
-  if (s.seed) req.overrides.push_back("simulation.seed = " + std::to_string(*s.seed));
-  if (s.rr_file) {
-    req.overrides.push_back("rhythm.kind = \"recorded\"");
-    req.overrides.push_back("rhythm.rr_file = " + toml_basic_string(*s.rr_file));
-    req.overrides.push_back("rhythm.rr_column = " + toml_basic_string(s.rr_column.value_or("")));
-    req.overrides.push_back("rhythm.rr_unit = " + toml_basic_string(s.rr_unit.value_or("s")));
-  }
-}
 
 namespace {
 std::string unquoted(const std::string& cell) {

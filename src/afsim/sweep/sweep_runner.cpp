@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <exception>
 #include <fstream>
 #include <memory>
 #include <mutex>
 #include <sstream>
 #include <thread>
+#include <variant>
 
 #include "afsim/analysis/index_catalog.hpp"
 #include "afsim/input/rr_file.hpp"
@@ -88,7 +90,17 @@ nlohmann::json request_to_json(const ConfigRequest& r) {
   j["preset"] = r.preset ? nlohmann::json(*r.preset) : nlohmann::json(nullptr);
   j["config"] = r.file ? nlohmann::json(std::filesystem::absolute(*r.file).string())
                        : nlohmann::json(nullptr);
-  j["overrides"] = r.overrides;
+  // A --set override is its TOML text; a typed shortcut {"key", "value", "origin"}.
+  j["overrides"] = nlohmann::json::array();
+  for (const auto& o : r.overrides) {
+    if (!o.typed()) {
+      j["overrides"].push_back(o.text);
+      continue;
+    }
+    nlohmann::json value;
+    std::visit([&](const auto& x) { value = x; }, o.value);
+    j["overrides"].push_back({{"key", o.key}, {"value", value}, {"origin", o.origin}});
+  }
   return j;
 }
 
@@ -96,7 +108,24 @@ ConfigRequest request_from_json(const nlohmann::json& j) {
   ConfigRequest r;
   if (!j.at("preset").is_null()) r.preset = j.at("preset").get<std::string>();
   if (!j.at("config").is_null()) r.file = j.at("config").get<std::string>();
-  r.overrides = j.at("overrides").get<std::vector<std::string>>();
+  for (const auto& o : j.at("overrides")) {
+    if (o.is_string()) {
+      r.overrides.emplace_back(o.get<std::string>());
+      continue;
+    }
+    const auto& v = o.at("value");
+    ConfigOverride::Value value;
+    if (v.is_boolean())
+      value = v.get<bool>();
+    else if (v.is_number_integer())
+      value = v.get<std::int64_t>();
+    else if (v.is_number())
+      value = v.get<double>();
+    else
+      value = v.get<std::string>();
+    r.overrides.emplace_back(o.at("key").get<std::string>(), std::move(value),
+                             o.at("origin").get<std::string>());
+  }
   return r;
 }
 
