@@ -51,15 +51,8 @@ using afsim::Parameters;
 using afsim::RunSummary;
 using afsim::SolverMethod;
 
-constexpr std::array<std::pair<const char*, SolverMethod>, 4> kMethods = {{
-    {"cvodes", SolverMethod::cvodes},
-    {"rodas4", SolverMethod::rodas4},
-    {"rodas5p", SolverMethod::rodas5p},
-    {"dopri5", SolverMethod::dopri5},
-}};
-
 std::optional<SolverMethod> method_from_name(const std::string& name) {
-  for (const auto& [n, m] : kMethods)
+  for (const auto& [n, m] : afsim::kSolverMethods)  // every solver.method of the schema
     if (name == n) return m;
   return std::nullopt;
 }

@@ -605,10 +605,10 @@ void validate_parameters(const Parameters& p) {
       throw ConfigError(std::string("valves.") + name + ": theta_min_deg (" +
                         std::to_string(v->theta_min_deg) + ") must be below theta_max_deg (" +
                         std::to_string(v->theta_max_deg) + ")");
-  if (p.valves.model == ValveModel::ideal && p.simulation.closure == ClosureDefinition::angle)
-    throw ConfigError(
-        "simulation.closure = \"angle\" needs valves.model = \"dynamic\" (ideal valves have no "
-        "leaflet angle)");
+  // Only the dynamic law has a leaflet (model/valve.hpp); every other law closes by its flow.
+  if (p.valves.model != ValveModel::dynamic && p.simulation.closure == ClosureDefinition::angle)
+    throw ConfigError("simulation.closure = \"angle\" needs valves.model = \"dynamic\" (" +
+                      std::string(to_string(p.valves.model)) + " valves have no leaflet angle)");
   const double mean_rr = 60.0 / p.rhythm.hr_bpm;
   if (p.rhythm.kind == RhythmKind::recorded) {
     if (p.rhythm.rr_file.empty())

@@ -71,7 +71,7 @@ AlgebraicQuantities Circulation::derived(double t_s, const double* y,
   for (std::size_t k = 0; k < kValveCount; ++k) {
     const DynamicValve* v = leaflet_of(valves_[k]);
     if (!v) {
-      Q[k] = std::get<IdealValve>(valves_[k]).flow_ml_per_s(d.dP[k]);
+      Q[k] = leaflet_free_flow_ml_per_s(valves_[k], d.dP[k]);
       d.accel[k] = 0.0;
       continue;
     }
@@ -165,7 +165,7 @@ void Circulation::jacobian(double t_s, const double* y, double* J, const BeatDri
     const LeafletAngle th = v ? v->angle(theta) : LeafletAngle{};
     const DynamicValve::FlowSlopes q =
         v ? v->flow_slopes(th, d.dP[k])
-          : DynamicValve::FlowSlopes{std::get<IdealValve>(valves_[k]).flow_slope(d.dP[k]), 0.0};
+          : DynamicValve::FlowSlopes{leaflet_free_flow_slope(valves_[k], d.dP[k]), 0.0};
     const auto& [up, down] = ports[k];
     for (const auto& [row, w] : uses[k]) {
       at(row, up.state) += w * q.dQ_ddP * up.slope;
@@ -252,7 +252,7 @@ State Circulation::initial_state() const {
   // Leaflets start closed, at theta_min (a valve without a leaflet keeps that angle too).
   for (std::size_t k = 0; k < kValveCount; ++k) {
     const DynamicValve* v = leaflet_of(valves_[k]);
-    y[s::theta_mi + k] = v ? v->theta_min_rad : std::get<IdealValve>(valves_[k]).theta_state_rad;
+    y[s::theta_mi + k] = v ? v->theta_min_rad : leaflet_free_angle_rad(valves_[k]);
   }
   return y;
 }

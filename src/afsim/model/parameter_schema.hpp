@@ -39,41 +39,6 @@ struct Range {
 /// path against the directory of the config file that gave it, else the working directory).
 enum class TextKind { plain, path };
 
-template <class E, std::size_t N>
-using ChoiceTable = std::array<std::pair<std::string_view, E>, N>;
-
-inline constexpr ChoiceTable<ValveModel, 2> kValveModels = {
-    {{"dynamic", ValveModel::dynamic}, {"ideal", ValveModel::ideal}}};
-inline constexpr ChoiceTable<SystoleScaling, 3> kSystoleScalings = {
-    {{"sqrt_rr", SystoleScaling::sqrt_rr},
-     {"linear_rr", SystoleScaling::linear_rr},
-     {"fixed", SystoleScaling::fixed}}};
-inline constexpr ChoiceTable<RhythmKind, 4> kRhythmKinds = {{{"af", RhythmKind::af},
-                                                             {"nsr", RhythmKind::nsr},
-                                                             {"fixed", RhythmKind::fixed},
-                                                             {"recorded", RhythmKind::recorded}}};
-inline constexpr ChoiceTable<AfRrLaw, 4> kAfRrLaws = {
-    {{"scarsoglio2014", AfRrLaw::scarsoglio2014},
-     {"scarsoglio2014_location", AfRrLaw::scarsoglio2014_location},
-     {"constant_gamma", AfRrLaw::constant_gamma},
-     {"exponential_share", AfRrLaw::exponential_share}}};
-inline constexpr ChoiceTable<RrUnit, 2> kRrUnits = {{{"s", RrUnit::s}, {"ms", RrUnit::ms}}};
-inline constexpr ChoiceTable<ContractilityModulation, 3> kModulations = {
-    {{"none", ContractilityModulation::none},
-     {"mean_preserving", ContractilityModulation::mean_preserving},
-     {"absolute", ContractilityModulation::absolute}}};
-inline constexpr ChoiceTable<ClosureDefinition, 2> kClosures = {
-    {{"flow", ClosureDefinition::flow}, {"angle", ClosureDefinition::angle}}};
-inline constexpr ChoiceTable<JacobianMethod, 2> kJacobianMethods = {
-    {{"analytic", JacobianMethod::analytic},
-     {"difference_quotient", JacobianMethod::difference_quotient}}};
-inline constexpr ChoiceTable<SolverMethod, 4> kSolverMethods = {{{"cvodes", SolverMethod::cvodes},
-                                                                 {"rodas4", SolverMethod::rodas4},
-                                                                 {"rodas5p", SolverMethod::rodas5p},
-                                                                 {"dopri5", SolverMethod::dopri5}}};
-inline constexpr ChoiceTable<EndDiastolePairing, 2> kEndDiastolePairings = {
-    {{"following", EndDiastolePairing::following}, {"preceding", EndDiastolePairing::preceding}}};
-
 template <class P, class V>
 void visit_parameters(P& p, V&& v) {
   const Range pos = Range::positive();

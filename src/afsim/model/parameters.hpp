@@ -9,6 +9,8 @@
 #include <memory>
 #include <string>
 
+#include "afsim/model/parameter_choices.hpp"
+
 namespace afsim {
 
 struct RrSeries;  // rhythm/rr_series.hpp: the intervals of a recorded RR file
@@ -52,21 +54,6 @@ struct CircuitParameters {
   double capillaries_R_mmHg_s_per_ml = 0;
   RcParameters veins;
 };
-
-enum class ValveModel { dynamic, ideal };
-enum class SystoleScaling { sqrt_rr, linear_rr, fixed };
-enum class RhythmKind { af, nsr, fixed, recorded };
-/// The law that maps the mean RR and cv of AF to the EMG's parameters (rhythm/af_rr_law.hpp).
-enum class AfRrLaw { scarsoglio2014, scarsoglio2014_location, constant_gamma, exponential_share };
-/// Unit of the values of an RR file (rhythm.rr_unit).
-enum class RrUnit { s, ms };
-enum class ContractilityModulation { none, mean_preserving, absolute };
-enum class ClosureDefinition { flow, angle };
-enum class EndDiastolePairing { following, preceding };
-enum class JacobianMethod { analytic, difference_quotient };
-/// The integration method (solver/): CVODES BDF (the reference), Rodas4 and Rodas5P
-/// (Rosenbrock), DOPRI5 (explicit, to measure stiffness).
-enum class SolverMethod { cvodes, rodas4, rodas5p, dopri5 };
 
 struct HeartParameters {
   ChamberParameters la, lv, ra, rv;
@@ -170,16 +157,5 @@ struct Parameters {
   SolverParameters solver;
   SimulationParameters simulation;
 };
-
-const char* to_string(ValveModel);
-const char* to_string(SystoleScaling);
-const char* to_string(RhythmKind);
-const char* to_string(AfRrLaw);
-const char* to_string(RrUnit);
-const char* to_string(ContractilityModulation);
-const char* to_string(ClosureDefinition);
-const char* to_string(EndDiastolePairing);
-const char* to_string(JacobianMethod);
-const char* to_string(SolverMethod);
 
 }  // namespace afsim
