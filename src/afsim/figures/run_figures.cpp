@@ -42,10 +42,12 @@ std::string short_num(double v) {
 
 /// "AF, 75 bpm": the rhythm and its mean heart rate, for the titles.
 std::string rhythm_text(const RhythmParameters& r) {
-  const char* kind = r.kind == RhythmKind::af      ? "AF"
-                     : r.kind == RhythmKind::nsr   ? "sinus rhythm"
-                     : r.kind == RhythmKind::fixed ? "fixed RR"
-                                                   : "recorded RR";
+  // A rhythm without a phrase here is titled by its name (rhythm.kind).
+  const char* kind = r.kind == RhythmKind::af         ? "AF"
+                     : r.kind == RhythmKind::nsr      ? "sinus rhythm"
+                     : r.kind == RhythmKind::fixed    ? "fixed RR"
+                     : r.kind == RhythmKind::recorded ? "recorded RR"
+                                                      : to_string(r.kind);
   return std::string(kind) + ", " + short_num(r.hr_bpm) + " bpm";
 }
 

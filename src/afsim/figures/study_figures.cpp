@@ -96,9 +96,10 @@ FigureJob make_fig1(const fs::path& study, const StudyFigureInputs& in) {
   // Analytic density on a common grid.
   std::ostringstream p;
   const RhythmKind kind = in.base.rhythm.kind;
-  const char* law = kind == RhythmKind::af    ? "EMG rate law"
-                    : kind == RhythmKind::nsr ? "Gaussian"
-                                              : "none: fixed RR";
+  const std::string law = kind == RhythmKind::af      ? "EMG rate law"
+                          : kind == RhythmKind::nsr   ? "Gaussian"
+                          : kind == RhythmKind::fixed ? "none: fixed RR"
+                                                      : std::string("none: ") + to_string(kind);
   p << "# Fig 1: analytic RR probability density (" << law << ") at each heart rate\n# rr[s]";
   for (double hr : hrs) p << " pdf_" << hr_text(hr) << "bpm[1/s]";
   p << '\n';
