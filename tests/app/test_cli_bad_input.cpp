@@ -716,14 +716,28 @@ TEST_F(CliBadInput, SimulationFailureRemovesCreatedParentDirectories) {
 
 /// Starts a long command writing into `out`, waits until it is simulating, sends `sig`;
 /// returns the result. `seconds_to_exit` receives the time from the signal to the exit.
+/// Whether process `pid` catches signal `sig` (Linux: the SigCgt mask of /proc/PID/status).
+bool catches_signal(pid_t pid, int sig) {
+  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
+  for (std::string line; std::getline(status, line);)
+    if (line.rfind("SigCgt:", 0) == 0) {
+      const unsigned long long mask = std::stoull(line.substr(7), nullptr, 16);
+      return (mask >> (sig - 1)) & 1u;
+    }
+  return false;
+}
+
 RunResult interrupt_long_command(std::vector<std::string> args, const fs::path& out,
                                  const fs::path& root, int sig, double* seconds_to_exit = nullptr) {
   args.insert(args.end(), {"--out", out.string()});
   Process p(args, root);
   // The output directory appears after the signal handlers are installed and the parameters
-  // are valid; give the run a moment to enter the beat loop.
+  // are valid, but it may exist already (a rerun into an old directory): wait for the handler
+  // itself too, then give the run a moment to enter the beat loop. (A fixed delay alone let a
+  // slow start under ASan be killed by the signal before the handler was in place.)
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
-  while (!fs::exists(out) && std::chrono::steady_clock::now() < deadline)
+  while ((!fs::exists(out) || !catches_signal(p.pid(), sig)) &&
+         std::chrono::steady_clock::now() < deadline)
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   const auto t0 = std::chrono::steady_clock::now();
