@@ -1,9 +1,8 @@
-"""afsim.study against `afsim study --no-figures --trace-beats 0` (table1.csv: numbers to its
-printed precision, 6 significant digits and max_var_pct to 0.1) and afsim.compare against the
-study and against `afsim compare --no-figures --trace-beats 0` (compare.csv). The in-memory
-studies sample no trace, and sampling a trace moves the integration at the solver-tolerance
-level (a CLI study with its default --trace-beats 10 differs in the 6th digit of SW), hence
---trace-beats 0."""
+"""afsim.study against `afsim study --no-figures` (table1.csv: numbers to its printed precision,
+6 significant digits and max_var_pct to 0.1) and afsim.compare against the study and against
+`afsim compare --no-figures` (compare.csv). The in-memory studies sample no trace and the CLI
+traces its default 10 beats: a trace is an observer (tests/solver/test_trace_sampling.cpp), so
+the numbers are the same."""
 
 import math
 
@@ -16,7 +15,7 @@ from conftest import run_cli
 
 OPTIONS = dict(hr=[70, 110], beats=30, seed=3, transient=10)
 CLI_OPTIONS = ["--hr", "70,110", "--beats", "30", "--seed", "3", "--transient", "10",
-               "--trace-beats", "0", "--threads", "2", "--quiet"]
+               "--threads", "2", "--quiet"]
 
 
 def six(v: float) -> float:

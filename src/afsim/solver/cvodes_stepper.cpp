@@ -21,6 +21,7 @@ struct CvodesStepper::Cvode {
   N_Vector y = nullptr;
   N_Vector q = nullptr;
   N_Vector atol = nullptr;
+  N_Vector y_observed = nullptr;  ///< the state at an output time inside the last step
   SUNMatrix A = nullptr;
   SUNLinearSolver LS = nullptr;
   std::vector<int> roots;
@@ -35,6 +36,7 @@ struct CvodesStepper::Cvode {
     if (y) N_VDestroy(y);
     if (q) N_VDestroy(q);
     if (atol) N_VDestroy(atol);
+    if (y_observed) N_VDestroy(y_observed);
     if (ctx) SUNContext_Free(&ctx);
   }
 };
@@ -96,7 +98,11 @@ std::string flag_detail(int flag, const std::string& message) {
 
 CvodesStepper::CvodesStepper(StepperProblem& problem, const StepperSettings& settings, double t0_s,
                              const double* y0)
-    : problem_(problem), settings_(settings), cv_(std::make_unique<Cvode>()), t_(t0_s) {
+    : problem_(problem),
+      settings_(settings),
+      cv_(std::make_unique<Cvode>()),
+      t_(t0_s),
+      t_returned_s_(t0_s) {
   const auto n = static_cast<sunindextype>(problem.state_count());
   const auto nq = static_cast<sunindextype>(problem.integrand_count());
   auto& c = *cv_;
@@ -110,7 +116,8 @@ CvodesStepper::CvodesStepper(StepperProblem& problem, const StepperSettings& set
   c.y = N_VNew_Serial(n, c.ctx);
   c.q = N_VNew_Serial(nq, c.ctx);
   c.atol = N_VNew_Serial(n, c.ctx);
-  if (!c.y || !c.q || !c.atol) throw SolverError("cannot allocate solver vectors");
+  c.y_observed = N_VNew_Serial(n, c.ctx);
+  if (!c.y || !c.q || !c.atol || !c.y_observed) throw SolverError("cannot allocate solver vectors");
   // CVODE clones its work vectors from y and q, so they all get the compiled kernels.
   for (N_Vector v : {c.y, c.q, c.atol}) install_optimised_vector_ops(v);
   std::copy(y0, y0 + n, N_VGetArrayPointer(c.y));
@@ -148,7 +155,9 @@ std::string CvodesStepper::method_name() const {
          (settings_.analytic_jacobian ? "analytic" : "difference_quotient") + " Jacobian";
 }
 
-const double* CvodesStepper::y() const { return N_VGetArrayPointer(cv_->y); }
+const double* CvodesStepper::y() const {
+  return N_VGetArrayPointer(observed_ ? cv_->y_observed : cv_->y);
+}
 
 const int* CvodesStepper::root_directions() const { return cv_->roots.data(); }
 
@@ -196,7 +205,8 @@ void CvodesStepper::reset(double t_s, const double* y) {
   s.reinitialisations = harvested_.reinitialisations + 1;
   s.events = harvested_.events;
   harvested_ = s;
-  t_ = t_s;
+  t_ = t_returned_s_ = t_s;
+  observed_ = pending_root_ = false;
   std::copy(y, y + problem_.state_count(), N_VGetArrayPointer(c.y));
   N_VConst(0.0, c.q);
   std::fill(base.begin(), base.end(), 0.0);
@@ -214,33 +224,70 @@ void CvodesStepper::set_stop_time(double t_stop_s) {
   CVodeSetStopTime(cv_->mem, t_stop_s);
 }
 
+// CVODE runs in its one-step mode: each call takes at most one step (or returns a root or the
+// stop time), so the step sequence is that of a single call to the stop time. An output time
+// inside the last step is interpolated (CVodeGetDky) and is an observation only: CVODE is not
+// asked to return there, so its root search and steps are those of a run without output times
+// (a trace). A root found past the output time is kept and returned when it is reached.
 AdvanceResult CvodesStepper::advance(double t_out_s, std::int64_t max_steps) {
   auto& c = *cv_;
-  if (max_steps <= 0) {
-    failure_ = "no step budget left";
-    return AdvanceResult::step_limit;
-  }
-  CVodeSetMaxNumSteps(c.mem, static_cast<long>(max_steps));
-  double tret = t_;
-  const int flag = CVode(c.mem, t_out_s, c.y, &tret, CV_NORMAL);
-  // On failure too: CVODE returns its last successful time and state, which a report shows.
-  t_ = tret;
-  if (flag == CV_TOO_MUCH_WORK) {
-    failure_ = flag_detail(flag, last_cvode_message_);
-    return AdvanceResult::step_limit;
-  }
-  if (flag < 0) {
-    failure_ = flag_detail(flag, last_cvode_message_);
-    return AdvanceResult::failure;
-  }
-  if (flag == CV_ROOT_RETURN) {
-    if (CVodeGetRootInfo(c.mem, c.roots.data()) != CV_SUCCESS) {
-      failure_ = "CVODE root info failed";
+  observed_ = false;
+  const auto observe = [&]() {
+    const int flag = CVodeGetDky(c.mem, t_out_s, 0, c.y_observed);
+    if (flag != CV_SUCCESS) {
+      failure_ = "CVODE interpolation at an output time failed (" +
+                 flag_detail(flag, last_cvode_message_) + ")";
       return AdvanceResult::failure;
     }
-    return AdvanceResult::root;
+    t_ = t_out_s;
+    observed_ = true;
+    return AdvanceResult::reached;
+  };
+  long steps_at_start = 0;
+  CVodeGetNumSteps(c.mem, &steps_at_start);
+  while (true) {
+    if (pending_root_) {
+      if (t_pending_root_s_ > t_out_s) return observe();
+      pending_root_ = false;
+      t_ = t_pending_root_s_;
+      return AdvanceResult::root;
+    }
+    // Each return of CVODE certifies that no root lies before it, so an output time up to the
+    // last return is inside the last step and root-free: interpolate.
+    if (t_out_s <= t_returned_s_) return observe();
+    long steps = 0;
+    CVodeGetNumSteps(c.mem, &steps);
+    if (steps - steps_at_start >= max_steps) {
+      failure_ = max_steps <= 0
+                     ? "no step budget left"
+                     : "CVODE: " + std::to_string(max_steps) +
+                           " steps taken before reaching t = " + std::to_string(t_out_s) + " s";
+      return AdvanceResult::step_limit;
+    }
+    double tret = t_;
+    const int flag = CVode(c.mem, has_stop_time_ ? t_stop_s_ : t_out_s, c.y, &tret, CV_ONE_STEP);
+    // On failure too: CVODE returns its last successful time and state, which a report shows.
+    t_ = t_returned_s_ = tret;
+    if (flag < 0) {
+      failure_ = flag_detail(flag, last_cvode_message_);
+      return AdvanceResult::failure;
+    }
+    if (flag == CV_ROOT_RETURN) {
+      if (CVodeGetRootInfo(c.mem, c.roots.data()) != CV_SUCCESS) {
+        failure_ = "CVODE root info failed";
+        return AdvanceResult::failure;
+      }
+      if (tret <= t_out_s) return AdvanceResult::root;
+      pending_root_ = true;
+      t_pending_root_s_ = tret;
+      continue;  // observe t_out first
+    }
+    if (tret >= t_out_s) {
+      if (tret == t_out_s) return AdvanceResult::reached;
+      return observe();
+    }
+    if (has_stop_time_ && tret >= t_stop_s_) return AdvanceResult::reached;
   }
-  return AdvanceResult::reached;
 }
 
 }  // namespace afsim

@@ -42,7 +42,11 @@ class CvodesStepper final : public Stepper {
   StepperProblem& problem_;
   StepperSettings settings_;
   std::unique_ptr<Cvode> cv_;
-  double t_ = 0;
+  double t_ = 0;               ///< the time reported: CVODE's last return, or an output time
+  double t_returned_s_ = 0;    ///< CVODE's last return (a root, a step's end, the stop time)
+  bool observed_ = false;      ///< the last advance stopped at an output time: y() is interpolated
+  bool pending_root_ = false;  ///< CVODE returned a root past the output time asked for
+  double t_pending_root_s_ = 0;
   double t_stop_s_ = 0;
   bool has_stop_time_ = false;
   SolverStatistics harvested_;  ///< counters of CVODE's earlier initialisations

@@ -10,7 +10,8 @@
 //   changes nothing (an extremum) costs no step. A reset() (the caller changed the state or the
 //   problem) restarts the method there with its proposed step size: a one-step method needs
 //   no history, so a restart costs nothing but the step that follows.
-// - Output at t_out inside a step is interpolated, as CVODE's CV_NORMAL mode.
+// - Output at t_out inside a step is interpolated, as CVODE's CV_NORMAL mode, and is an
+//   observation only: roots and integrals are taken over the same stretches as without it.
 // - Integrals: 3-point Gauss-Legendre on the dense output of each reported stretch (exact for
 //   polynomials of degree 5; the interpolants are of degree 3-5 and the integrands smooth).
 // - The stop time is never stepped past: it is the method's t_limit.
@@ -50,6 +51,7 @@ class OneStepStepper final : public Stepper {
     t_ = t_s;
     std::copy(y, y + N, y_.begin());
     in_step_ = false;
+    observed_ = false;
     problem_.events(t_, y_.data(), g_.data());
     ++statistics_.root_function_evaluations;
     ++statistics_.reinitialisations;
@@ -58,6 +60,7 @@ class OneStepStepper final : public Stepper {
   void set_stop_time(double t_stop_s) override { t_stop_s_ = t_stop_s; }
 
   AdvanceResult advance(double t_out_s, std::int64_t max_steps) override {
+    observed_ = false;
     std::int64_t steps = 0;
     while (true) {
       if (!in_step_) {
@@ -76,32 +79,26 @@ class OneStepStepper final : public Stepper {
         }
         in_step_ = true;
       }
-      // The step covers [t_, t1]; report up to t_out or its end, whichever comes first.
+      // The stretch still to report is (t_, t1]. Its roots are always searched over all of it
+      // and its integrals taken only at a root or at the step's end, so an output time inside
+      // the step is an observation only: it moves neither the roots nor the quadrature
+      // segments, and a run with output times (a trace) has the numbers of a run without.
       const double t1 = method_.t();
-      const bool to_end = t_out_s >= t1;
-      const double t_hi = to_end ? t1 : t_out_s;
       std::array<double, N> y_hi{};
-      if (to_end)
-        std::copy(method_.y(), method_.y() + N, y_hi.begin());
-      else
-        method_.dense(t_hi, y_hi.data());
+      y_hi_exact_end(y_hi);
       std::array<double, M> g_hi{};
-      problem_.events(t_hi, y_hi.data(), g_hi.data());
+      problem_.events(t1, y_hi.data(), g_hi.data());
       ++statistics_.root_function_evaluations;
       if (changes_sign(g_hi)) {
-        const auto r = search_.find(t_, g_, t_hi, g_hi, [this](double t, std::array<double, M>& g) {
+        const auto r = search_.find(t_, g_, t1, g_hi, [this](double t, std::array<double, M>& g) {
           std::array<double, N> y{};
           method_.dense(t, y.data());
           problem_.events(t, y.data(), g.data());
         });
         statistics_.root_function_evaluations += r.evaluations;
-        if (r.found) {
+        if (r.found && r.t_root_s <= t_out_s) {
           const double tr = r.t_root_s;
-          if (tr >= t1) {
-            y_hi_exact_end(y_hi);
-          } else {
-            method_.dense(tr, y_hi.data());
-          }
+          if (tr < t1) method_.dense(tr, y_hi.data());
           integrate(t_, tr);
           t_ = tr;
           y_ = y_hi;
@@ -111,17 +108,23 @@ class OneStepStepper final : public Stepper {
           return AdvanceResult::root;
         }
       }
-      integrate(t_, t_hi);
-      t_ = t_hi;
+      if (t_out_s < t1) {  // an output time inside the step, before any root: observe it
+        method_.dense(t_out_s, y_observed_.data());
+        t_observed_ = t_out_s;
+        observed_ = true;
+        return AdvanceResult::reached;
+      }
+      integrate(t_, t1);
+      t_ = t1;
       y_ = y_hi;
       g_ = g_hi;
-      if (to_end) in_step_ = false;
+      in_step_ = false;
       if (t_ >= t_out_s || t_ >= t_stop_s_) return AdvanceResult::reached;
     }
   }
 
-  double t() const override { return t_; }
-  const double* y() const override { return y_.data(); }
+  double t() const override { return observed_ ? t_observed_ : t_; }
+  const double* y() const override { return observed_ ? y_observed_.data() : y_.data(); }
   const int* root_directions() const override { return directions_.data(); }
 
   void take_integrals(double* out) override {
@@ -211,6 +214,11 @@ class OneStepStepper final : public Stepper {
   double t_ = 0;
   std::array<double, N> y_{};
   bool in_step_ = false;  ///< (t_, y_) lies inside the method's last step, before its end
+  /// The last advance() stopped at an output time inside the step: t() and y() report it,
+  /// while (t_, y_, g_) stay where the roots and integrals were last taken.
+  bool observed_ = false;
+  double t_observed_ = 0;
+  std::array<double, N> y_observed_{};
   std::array<double, M> g_{};
   std::array<int, M> directions_{};
   std::array<double, Q> integrals_{};
