@@ -29,26 +29,27 @@ void ModelOptions::add_to(CLI::App* cmd, bool with_hr, bool with_rhythm, bool wi
                   "Override one key, e.g. --set heart.lv.E_active_mmHg_per_ml=2.5 (repeatable)");
   CLI::Option* rhythm_opt = nullptr;
   if (with_rhythm)
-    rhythm_opt = cmd->add_option("--rhythm", rhythm, rhythm_help())
+    rhythm_opt = cmd->add_option("--rhythm", shortcuts.rhythm, rhythm_help())
                      ->check(CLI::IsMember(choice_names(kRhythmKinds)));
   CLI::Option* hr_opt = nullptr;
   if (with_hr)
-    hr_opt = cmd->add_option("--hr", hr_bpm,
+    hr_opt = cmd->add_option("--hr", shortcuts.hr_bpm,
                              "Mean heart rate [bpm] (AF's default RR law at cv 0.24: 49.4-160.8; "
                              "rhythm.af_law = \"exponential_share\" exists at every rate)")
                  ->check(CLI::Number)
                  ->check(CLI::Range(20.0, 250.0));
-  auto* beats_opt = cmd->add_option("--beats", beats, "Beats collected into statistics")
+  auto* beats_opt = cmd->add_option("--beats", shortcuts.beats, "Beats collected into statistics")
                         ->check(CLI::Number)
                         ->check(CLI::Range(std::int64_t{1}, std::int64_t{100000000}));
-  cmd->add_option("--transient", transient, "Beats simulated and discarded first")
+  cmd->add_option("--transient", shortcuts.transient, "Beats simulated and discarded first")
       ->check(CLI::Number)
       ->check(CLI::Range(std::int64_t{0}, std::int64_t{1000000}));
-  cmd->add_option("--seed", seed, "Seed of the random RR stream")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--seed", shortcuts.seed, "Seed of the random RR stream")
+      ->check(CLI::NonNegativeNumber);
   if (!with_rr_file) return;
   // A recorded rhythm fixes the rhythm, its rate and the beat count (README.md, "Recorded RR
   // series"), so --rhythm, --hr and --beats cannot go with it.
-  auto* rr = cmd->add_option("--rr-file", rr_file,
+  auto* rr = cmd->add_option("--rr-file", shortcuts.rr_file,
                              "Play back a recorded RR series: one interval a line, ann2rr -V "
                              "output, or CSV with --rr-column (README: Recorded RR series)")
                  ->check(CLI::ExistingFile)
@@ -56,9 +57,9 @@ void ModelOptions::add_to(CLI::App* cmd, bool with_hr, bool with_rhythm, bool wi
   if (rhythm_opt) rr->excludes(rhythm_opt);
   if (hr_opt) rr->excludes(hr_opt);
   rr_file_option = rr;
-  cmd->add_option("--rr-column", rr_column, "CSV column of the RR intervals in --rr-file")
+  cmd->add_option("--rr-column", shortcuts.rr_column, "CSV column of the RR intervals in --rr-file")
       ->needs(rr);
-  cmd->add_option("--rr-unit", rr_unit, "Unit of the values in --rr-file (default: s)")
+  cmd->add_option("--rr-unit", shortcuts.rr_unit, "Unit of the values in --rr-file (default: s)")
       ->check(CLI::IsMember(choice_names(kRrUnits)))
       ->needs(rr);
 }
@@ -68,7 +69,7 @@ ConfigRequest ModelOptions::request() const {
   req.preset = preset;
   if (config) req.file = *config;
   req.overrides.assign(set.begin(), set.end());
-  append_run_shortcuts(req, {rhythm, hr_bpm, beats, transient, seed, rr_file, rr_column, rr_unit});
+  append_run_shortcuts(req, shortcuts);
   return req;
 }
 

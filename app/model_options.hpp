@@ -4,12 +4,12 @@
 // resolution into a ConfigRequest and Parameters through the config loader, so a command-line
 // shortcut is validated exactly as the key it stands for.
 #include <CLI/CLI.hpp>
-#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "afsim/input/config_loader.hpp"
+#include "afsim/input/run_shortcuts.hpp"
 #include "afsim/model/parameters.hpp"
 
 namespace afsim::app {
@@ -18,14 +18,7 @@ struct ModelOptions {
   std::optional<std::string> preset;
   std::optional<std::string> config;
   std::vector<std::string> set;
-  std::optional<std::string> rhythm;
-  std::optional<double> hr_bpm;
-  std::optional<std::int64_t> beats;
-  std::optional<std::int64_t> transient;
-  std::optional<std::uint64_t> seed;
-  std::optional<std::string> rr_file;
-  std::optional<std::string> rr_column;
-  std::optional<std::string> rr_unit;
+  RunShortcuts shortcuts;  ///< --rhythm, --hr, --beats, --transient, --seed, --rr-file, ...
 
   /// Registers the options on `cmd`. with_hr: a single --hr (run, params); commands that take
   /// a list of heart rates register their own. with_rhythm: --rhythm (compare sets the

@@ -100,9 +100,9 @@ struct SensitivityCommand {
   }
 
   int execute() {
-    if (resume &&
-        (!out.empty() || !ranges.empty() || model.preset || model.config || !model.set.empty() ||
-         model.rhythm || model.hr_bpm || model.beats || model.transient || model.seed))
+    if (resume && (!out.empty() || !ranges.empty() || model.preset || model.config ||
+                   !model.set.empty() || model.shortcuts.rhythm || model.shortcuts.hr_bpm ||
+                   model.shortcuts.beats || model.shortcuts.transient || model.shortcuts.seed))
       throw ConfigError("--resume DIR takes the ranges and the options from DIR/manifest.json");
     if (!resume && out.empty()) throw ConfigError("--out is required (or --resume DIR)");
     SweepSettings settings;

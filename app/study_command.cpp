@@ -46,7 +46,8 @@ struct StudyCommand {
 
   int execute() {
     // The study is AF unless the user asks otherwise.
-    if (!model.rhythm && !model.config && !model.rr_file) model.rhythm = "af";
+    if (!model.shortcuts.rhythm && !model.config && !model.shortcuts.rr_file)
+      model.shortcuts.rhythm = "af";
     const Parameters base = model.resolve();
     if (!no_figures && trace_beats == 0)
       throw ConfigError("--trace-beats 0 leaves figures 2b and 3b without data: add --no-figures");

@@ -139,8 +139,9 @@ struct SweepCommand {
 
   int execute() {
     if (resume && (!out.empty() || design_file || !grid.empty() || lhs || model.preset ||
-                   model.config || !model.set.empty() || model.rhythm || model.hr_bpm ||
-                   model.beats || model.transient || model.seed || model.rr_file || keep_beats))
+                   model.config || !model.set.empty() || model.shortcuts.rhythm ||
+                   model.shortcuts.hr_bpm || model.shortcuts.beats || model.shortcuts.transient ||
+                   model.shortcuts.seed || model.shortcuts.rr_file || keep_beats))
       throw ConfigError(
           "--resume DIR takes the design and the options from DIR/manifest.json: "
           "give only --threads and --quiet with it");
