@@ -74,34 +74,23 @@ std::string format_comparison_md(const ComparisonTable& t,
 
 ComparisonTable parse_comparison_csv(std::string_view text, const std::string& source) {
   ComparisonTable t;
-  std::istringstream in{std::string(text)};
-  std::string line;
-  int line_no = 0;
-  bool header = false;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty() || line[0] == '#') continue;
-    const std::string where = source + ":" + std::to_string(line_no);
-    const auto cells = csv::split_cells(line);
-    if (!header) {
-      if (cells.size() < 2 + kColumnsPerRate || cells[0] != "key" || cells[1] != "unit" ||
-          (cells.size() - 2) % kColumnsPerRate != 0)
-        throw std::runtime_error(
-            where +
-            ": expected header key,unit,af_mean_<hr>,af_sd_<hr>,nsr_mean_<hr>,nsr_sd_<hr>,"
-            "diff_pct_<hr>,...");
-      for (std::size_t c = 2; c < cells.size(); c += kColumnsPerRate) {
-        const std::string rate = cells[c].substr(std::string_view(kColumnPrefixes[0]).size());
-        for (std::size_t k = 0; k < kColumnsPerRate; ++k)
-          if (cells[c + k] != kColumnPrefixes[k] + rate)
-            throw std::runtime_error(where + ": column '" + cells[c + k] + "' should be '" +
-                                     kColumnPrefixes[k] + rate + "'");
-        t.heart_rates_bpm.push_back(csv::parse_number(rate, where));
-      }
-      header = true;
-      continue;
+  const auto header = [&](const std::vector<std::string>& cells, const std::string& where) {
+    if (cells.size() < 2 + kColumnsPerRate || cells[0] != "key" || cells[1] != "unit" ||
+        (cells.size() - 2) % kColumnsPerRate != 0)
+      throw std::runtime_error(
+          where +
+          ": expected header key,unit,af_mean_<hr>,af_sd_<hr>,nsr_mean_<hr>,nsr_sd_<hr>,"
+          "diff_pct_<hr>,...");
+    for (std::size_t c = 2; c < cells.size(); c += kColumnsPerRate) {
+      const std::string rate = cells[c].substr(std::string_view(kColumnPrefixes[0]).size());
+      for (std::size_t k = 0; k < kColumnsPerRate; ++k)
+        if (cells[c + k] != kColumnPrefixes[k] + rate)
+          throw std::runtime_error(where + ": column '" + cells[c + k] + "' should be '" +
+                                   kColumnPrefixes[k] + rate + "'");
+      t.heart_rates_bpm.push_back(csv::parse_number(rate, where));
     }
+  };
+  const auto row = [&](const std::vector<std::string>& cells, const std::string& where) {
     const std::size_t expected = 2 + kColumnsPerRate * t.heart_rates_bpm.size();
     if (cells.size() != expected)
       throw std::runtime_error(where + ": expected " + std::to_string(expected) + " columns, got " +
@@ -115,8 +104,8 @@ ComparisonTable parse_comparison_csv(std::string_view text, const std::string& s
                          csv::parse_number(cells[c + 3], where),
                          csv::parse_number(cells[c + 4], where)});
     t.rows.push_back(std::move(r));
-  }
-  if (!header) throw std::runtime_error(source + ": no header line");
+  };
+  csv::for_each_table_line(text, source, header, row);
   return t;
 }
 

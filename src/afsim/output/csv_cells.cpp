@@ -16,6 +16,30 @@ std::vector<std::string> split_cells(const std::string& line) {
   return out;
 }
 
+void for_each_table_line(
+    std::string_view text, const std::string& source,
+    const std::function<void(const std::vector<std::string>&, const std::string&)>& header,
+    const std::function<void(const std::vector<std::string>&, const std::string&)>& row) {
+  std::istringstream in{std::string(text)};
+  std::string line;
+  int line_no = 0;
+  bool seen_header = false;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty() || line[0] == '#') continue;
+    const std::string where = source + ":" + std::to_string(line_no);
+    const auto cells = split_cells(line);
+    if (seen_header) {
+      row(cells, where);
+    } else {
+      header(cells, where);
+      seen_header = true;
+    }
+  }
+  if (!seen_header) throw std::runtime_error(source + ": no header line");
+}
+
 double parse_number(const std::string& s, const std::string& where) {
   double v = 0;
   const char* b = s.data();

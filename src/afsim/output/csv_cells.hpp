@@ -1,6 +1,7 @@
 #pragma once
 // Cells of the simple CSV tables afsim writes and reads back (table1.csv, compare.csv): no
 // quoting, ',' separated, numbers with 6 significant digits and "nan" for non-finite values.
+#include <functional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -14,6 +15,15 @@ std::vector<std::string> split_cells(const std::string& line);
 double parse_number(const std::string& cell, const std::string& where);
 /// 6 significant digits, "nan" for a non-finite value.
 std::string format_number(double v);
+
+/// Calls header(cells, where) for the first line of `text` that is neither empty nor a '#'
+/// comment, and row(cells, where) for every such line after it ("\r\n" endings accepted;
+/// `where` is "<source>:<line>" for messages). std::runtime_error "<source>: no header line"
+/// if there is none.
+void for_each_table_line(
+    std::string_view text, const std::string& source,
+    const std::function<void(const std::vector<std::string>&, const std::string&)>& header,
+    const std::function<void(const std::vector<std::string>&, const std::string&)>& row);
 
 /// The row of a table whose `key` is `key`, or null (the tables' rows are few: a linear scan).
 template <class Row>

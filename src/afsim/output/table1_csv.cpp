@@ -20,31 +20,20 @@ int Table1::column_of(double hr_bpm) const {
 
 Table1 parse_table1_csv(std::string_view text, const std::string& source) {
   Table1 t;
-  std::istringstream in{std::string(text)};
-  std::string line;
-  int line_no = 0;
-  bool header = false;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty() || line[0] == '#') continue;
-    const std::string where = source + ":" + std::to_string(line_no);
-    const auto cells = split_cells(line);
-    if (!header) {
-      if (cells.size() < 5 || cells[0] != "key" || cells[1] != "unit" ||
-          cells.back() != "max_var_pct" || (cells.size() - 3) % 2 != 0)
-        throw std::runtime_error(where +
-                                 ": expected header key,unit,mean_<hr>,sd_<hr>,...,max_var_pct");
-      for (std::size_t c = 2; c + 1 < cells.size(); c += 2) {
-        if (cells[c].rfind("mean_", 0) != 0 || cells[c + 1].rfind("sd_", 0) != 0 ||
-            cells[c].substr(5) != cells[c + 1].substr(3))
-          throw std::runtime_error(where + ": column pair '" + cells[c] + "," + cells[c + 1] +
-                                   "' is not mean_<hr>,sd_<hr>");
-        t.heart_rates_bpm.push_back(csv::parse_number(cells[c].substr(5), where));
-      }
-      header = true;
-      continue;
+  const auto header = [&](const std::vector<std::string>& cells, const std::string& where) {
+    if (cells.size() < 5 || cells[0] != "key" || cells[1] != "unit" ||
+        cells.back() != "max_var_pct" || (cells.size() - 3) % 2 != 0)
+      throw std::runtime_error(where +
+                               ": expected header key,unit,mean_<hr>,sd_<hr>,...,max_var_pct");
+    for (std::size_t c = 2; c + 1 < cells.size(); c += 2) {
+      if (cells[c].rfind("mean_", 0) != 0 || cells[c + 1].rfind("sd_", 0) != 0 ||
+          cells[c].substr(5) != cells[c + 1].substr(3))
+        throw std::runtime_error(where + ": column pair '" + cells[c] + "," + cells[c + 1] +
+                                 "' is not mean_<hr>,sd_<hr>");
+      t.heart_rates_bpm.push_back(csv::parse_number(cells[c].substr(5), where));
     }
+  };
+  const auto row = [&](const std::vector<std::string>& cells, const std::string& where) {
     const std::size_t expected = 3 + 2 * t.heart_rates_bpm.size();
     if (cells.size() != expected)
       throw std::runtime_error(where + ": expected " + std::to_string(expected) + " columns, got " +
@@ -58,8 +47,8 @@ Table1 parse_table1_csv(std::string_view text, const std::string& source) {
     }
     r.max_var_pct = csv::parse_number(cells.back(), where);
     t.rows.push_back(std::move(r));
-  }
-  if (!header) throw std::runtime_error(source + ": no header line");
+  };
+  csv::for_each_table_line(text, source, header, row);
   return t;
 }
 
