@@ -9,10 +9,7 @@
 // source "<rr array>", the SHA-256 and size of the intervals as float64 bytes.
 #include <pybind11/stl.h>
 
-#include <cmath>
-#include <cstring>
 #include <memory>
-#include <sstream>
 
 #include "afsim/analysis/index_catalog.hpp"
 #include "afsim/input/config_loader.hpp"
@@ -30,82 +27,6 @@ namespace afsim::python {
 namespace {
 
 constexpr const char* kArraySource = "<rr array>";
-
-/// "rhythm.hr_bpm = 90.0": the CLI's --hr override, a TOML float with every digit.
-std::string number_text(double v) {
-  std::ostringstream os;
-  os.precision(6);
-  os << v;
-  return os.str();
-}
-
-/// The series of the intervals, checked as the lines of an RR file are.
-std::shared_ptr<RrSeries> array_series(const std::vector<double>& rr_s) {
-  if (rr_s.empty()) throw ConfigError("rr: no RR intervals (at least one is needed)");
-  if (static_cast<double>(rr_s.size()) > 1e8)
-    throw ConfigError("rr: " + std::to_string(rr_s.size()) +
-                      " RR intervals; simulation.beats admits [1, 1e+08]");
-  const auto plausible = [](double v) {
-    return std::isfinite(v) && v >= kMinPlausibleRr_s && v <= kMaxPlausibleRr_s;
-  };
-  for (std::size_t i = 0; i < rr_s.size(); ++i) {
-    if (plausible(rr_s[i])) continue;
-    std::string msg = "rr[" + std::to_string(i) + "] = " + number_text(rr_s[i]) +
-                      " s is implausible: expected " + number_text(kMinPlausibleRr_s) + " to " +
-                      number_text(kMaxPlausibleRr_s) + " s";
-    if (plausible(rr_s[i] / 1000.0)) msg += "; it looks like milliseconds: pass rr / 1000";
-    throw ConfigError(msg);
-  }
-  auto series = std::make_shared<RrSeries>();
-  series->source = kArraySource;
-  series->intervals_s = rr_s;
-  series->size_bytes = rr_s.size() * sizeof(double);
-  std::string bytes(series->size_bytes, '\0');
-  std::memcpy(bytes.data(), rr_s.data(), bytes.size());
-  series->sha256 = sha256_hex(bytes);
-  series->statistics = rr_series_statistics(rr_s);
-  return series;
-}
-
-/// The schema's range of rhythm.hr_bpm.
-struct HrRange {
-  Range range;
-  void number(std::string_view s, std::string_view n, const double&, std::string_view,
-              const Range& r) {
-    if (s == "rhythm" && n == "hr_bpm") range = r;
-  }
-  void integer(std::string_view, std::string_view, const std::int64_t&, std::string_view,
-               const Range&) {}
-  void seed(std::string_view, std::string_view, const std::uint64_t&) {}
-  void flag(std::string_view, std::string_view, const bool&) {}
-  template <class E, class T>
-  void choice(std::string_view, std::string_view, const E&, const T&) {}
-  void text(std::string_view, std::string_view, const std::string&, TextKind) {}
-};
-
-/// Plays back `series` with everything else of `p` (as load_recorded_rhythm).
-void use_recorded_series(Parameters& p, std::shared_ptr<RrSeries> series) {
-  const RrSeriesStatistics& st = series->statistics;
-  HrRange hr;
-  visit_parameters(p, hr);
-  const double hr_bpm = 60.0 / st.mean_s;
-  if (!hr.range.contains(hr_bpm)) {
-    std::ostringstream os;
-    os.precision(4);
-    os << kArraySource << ": the mean RR " << st.mean_s << " s is a heart rate of " << hr_bpm
-       << " bpm, outside the range of rhythm.hr_bpm: [" << hr.range.min << ", " << hr.range.max
-       << "] bpm";
-    throw ConfigError(os.str());
-  }
-  p.rhythm.kind = RhythmKind::recorded;
-  p.rhythm.rr_file = kArraySource;
-  p.rhythm.rr_column.clear();
-  p.rhythm.rr_unit = RrUnit::s;
-  p.rhythm.hr_bpm = hr_bpm;
-  p.simulation.beats = st.count;
-  p.rhythm.recorded = std::move(series);
-  validate_parameters(p);
-}
 
 ModelArgs model_args(std::optional<std::string> preset, std::vector<std::string> overrides,
                      std::optional<std::string> rhythm, std::optional<double> hr,
@@ -132,7 +53,9 @@ Parameters resolve_parameters(const ModelArgs& a) {
   append_run_shortcuts(req, {a.rhythm, a.hr_bpm, a.beats, a.transient, a.seed, std::nullopt,
                              std::nullopt, std::nullopt});
   Parameters p = load_parameters(req);
-  if (a.rr_s) use_recorded_series(p, array_series(*a.rr_s));
+  if (a.rr_s)
+    use_recorded_series(
+        p, std::make_shared<const RrSeries>(rr_series_from_intervals(*a.rr_s, "rr", kArraySource)));
   return p;
 }
 

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
+#include <memory>
 #include <string>
 
 #include "afsim/input/config_loader.hpp"
@@ -203,6 +204,28 @@ TEST_F(RecordedRhythmConfig, ValidationCatchesAChangedCount) {
   p = load_parameters(r);
   p.rhythm.hr_bpm = 90;  // e.g. a rate study setting its heart rate
   EXPECT_THROW(validate_parameters(p), ConfigError);
+}
+
+// A series that is not a file plays back as the loader plays back rhythm.rr_file.
+TEST(UseRecordedSeries, SetsTheRhythmItsRateAndBeatsOrNamesTheSource) {
+  Parameters p = load_parameters({});
+  use_recorded_series(p, std::make_shared<const RrSeries>(
+                             rr_series_from_intervals({0.6, 0.8, 1.0}, "rr", "<rr array>")));
+  EXPECT_EQ(p.rhythm.kind, RhythmKind::recorded);
+  EXPECT_EQ(p.rhythm.rr_file, "<rr array>");
+  EXPECT_DOUBLE_EQ(p.rhythm.hr_bpm, 75.0);
+  EXPECT_EQ(p.simulation.beats, 3);
+  ASSERT_NE(p.rhythm.recorded, nullptr);
+  EXPECT_EQ(p.rhythm.recorded->intervals_s.size(), 3u);
+  try {
+    use_recorded_series(p, std::make_shared<const RrSeries>(
+                               rr_series_from_intervals({0.21, 0.21}, "rr", "<rr array>")));
+    ADD_FAILURE() << "no RrFileError";
+  } catch (const RrFileError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "<rr array>: the mean RR 0.21 s is a heart rate of 285.7 bpm, outside the range of "
+              "rhythm.hr_bpm: [20, 250] bpm");
+  }
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "afsim/input/rr_file.hpp"
@@ -230,6 +231,34 @@ TEST(RrFile, OneIntervalHasNoSd) {
   EXPECT_EQ(s.statistics.mean_s, 0.8);
   EXPECT_TRUE(std::isnan(s.statistics.sd_s));
   EXPECT_TRUE(std::isnan(s.statistics.cv));
+}
+
+// Intervals held in memory (the Python module's arrays) are checked as the lines of a file.
+TEST(RrSeriesFromIntervals, ChecksEveryIntervalAndChecksumsTheirBytes) {
+  const std::vector<double> rr = {0.6, 0.8, 1.0};
+  const RrSeries s = rr_series_from_intervals(rr, "rr", "<rr array>");
+  EXPECT_EQ(s.source, "<rr array>");
+  EXPECT_EQ(s.intervals_s, rr);
+  EXPECT_EQ(s.size_bytes, 3 * sizeof(double));
+  EXPECT_EQ(s.sha256, sha256_hex(std::string_view(reinterpret_cast<const char*>(rr.data()),
+                                                  3 * sizeof(double))));
+  EXPECT_EQ(s.statistics.count, 3);
+  EXPECT_NEAR(s.statistics.mean_s, 0.8, 1e-15);
+  EXPECT_NEAR(s.statistics.sd_s, 0.2, 1e-15);
+  const auto message = [](std::vector<double> v) {
+    try {
+      rr_series_from_intervals(std::move(v), "rr", "x");
+    } catch (const RrFileError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no RrFileError");
+  };
+  EXPECT_EQ(message({}), "rr: no RR intervals (at least one is needed)");
+  EXPECT_EQ(message({0.8, 800.0}),
+            "rr[1] = 800 s is implausible: expected 0.2 to 3 s; it looks like milliseconds: "
+            "divide by 1000");
+  EXPECT_EQ(message({0.8, 0.1}), "rr[1] = 0.1 s is implausible: expected 0.2 to 3 s");
+  EXPECT_EQ(message({std::nan("")}), "rr[0] = nan s is implausible: expected 0.2 to 3 s");
 }
 
 class RrFileOnDisk : public testing_support::TempDirFixture {};

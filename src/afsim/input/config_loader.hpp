@@ -21,6 +21,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -74,6 +75,12 @@ Parameters load_parameters(const ConfigRequest& request);
 /// (std::invalid_argument otherwise).
 Parameters load_parameters_from_text(std::string_view toml, std::string_view source_name,
                                      const ConfigRequest& request = {});
+/// Plays back `series` (rr_file.hpp: make_rr_series, rr_series_from_intervals) as the rhythm of
+/// `p`, as the loader does for rhythm.rr_file: rhythm.kind = recorded, rhythm.rr_file = its
+/// source, rr_column "" and rr_unit s, hr_bpm = 60 / its mean RR and simulation.beats = its
+/// count (RrFileError, naming the source, if either is out of its range); then
+/// validate_parameters. For series that are not files (the Python module's arrays).
+void use_recorded_series(Parameters& p, std::shared_ptr<const RrSeries> series);
 /// Checks relations between values (theta_min < theta_max, HR inside the RR law, ...).
 void validate_parameters(const Parameters& p);
 

@@ -285,6 +285,34 @@ RrSeriesStatistics rr_series_statistics(std::span<const double> rr_s) {
   return out;
 }
 
+RrSeries rr_series_from_intervals(std::vector<double> rr_s, const std::string& name,
+                                  std::string source) {
+  if (rr_s.empty()) throw RrFileError(name + ": no RR intervals (at least one is needed)");
+  if (rr_s.size() > kMaxRrIntervals)
+    throw RrFileError(name + ": " + std::to_string(rr_s.size()) + " RR intervals, more than " +
+                      std::to_string(kMaxRrIntervals));
+  const auto plausible = [](double v) {
+    return std::isfinite(v) && v >= kMinPlausibleRr_s && v <= kMaxPlausibleRr_s;
+  };
+  for (std::size_t i = 0; i < rr_s.size(); ++i) {
+    if (plausible(rr_s[i])) continue;
+    std::ostringstream os;
+    os.precision(6);
+    os << name << '[' << i << "] = " << rr_s[i] << " s is implausible: expected "
+       << kMinPlausibleRr_s << " to " << kMaxPlausibleRr_s << " s";
+    if (plausible(rr_s[i] / kMillisecondsPerSecond))
+      os << "; it looks like milliseconds: divide by 1000";
+    throw RrFileError(os.str());
+  }
+  RrSeries s;
+  s.size_bytes = rr_s.size() * sizeof(double);
+  s.sha256 = sha256_hex(std::string_view(reinterpret_cast<const char*>(rr_s.data()), s.size_bytes));
+  s.statistics = rr_series_statistics(rr_s);
+  s.intervals_s = std::move(rr_s);
+  s.source = std::move(source);
+  return s;
+}
+
 RrSeries make_rr_series(std::string_view bytes, std::string source, const RrFileFormat& format) {
   RrSeries s;
   s.intervals_s = parse_rr_text(bytes, source, format);

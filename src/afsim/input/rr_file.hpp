@@ -66,6 +66,14 @@ std::vector<double> parse_rr_text(std::string_view text, std::string_view source
 /// statistics, the SHA-256 and size of `bytes`. Throws RrFileError.
 RrSeries make_rr_series(std::string_view bytes, std::string source, const RrFileFormat& format);
 
+/// The series of intervals held in memory (the Python module's arrays), checked as the lines
+/// of an RR file are: at least one, at most kMaxRrIntervals, each plausible in s (an
+/// RrFileError "<name>[i] = v s is implausible: expected 0.2 to 3 s", saying when v looks like
+/// milliseconds). `source` names the series in outputs; the checksum is the SHA-256 of the
+/// intervals' bytes (IEEE doubles, native order).
+RrSeries rr_series_from_intervals(std::vector<double> rr_s, const std::string& name,
+                                  std::string source);
+
 /// Statistics of `rr_s` (Welford, analysis/running_stats.hpp; NaN mean, SD, cv, min and max for
 /// an empty span).
 RrSeriesStatistics rr_series_statistics(std::span<const double> rr_s);
