@@ -143,11 +143,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   std::string_view config;
   afsim::ConfigRequest request;
   request.read_rr_file = read_fuzz_rr_file;
-  split_input(input, config, request.overrides);
+  std::vector<std::string> overrides;
+  split_input(input, config, overrides);
   // Inputs that would only reproduce the known toml++ undefined behaviour are skipped.
   if (hits_toml_whitespace_bug(config)) return 0;
-  for (const auto& o : request.overrides)
+  for (const auto& o : overrides)
     if (hits_toml_whitespace_bug(o)) return 0;
+  request.overrides.assign(overrides.begin(), overrides.end());
   afsim::fuzz::toml_assert_handler = on_toml_assert;
   known_toml_bug_hit = false;
 
