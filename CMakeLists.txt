@@ -133,6 +133,19 @@ endif()
 file(GLOB AFSIM_APP_SOURCES CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/app/*.cpp")
 add_executable(afsim ${AFSIM_APP_SOURCES})
 target_link_libraries(afsim PRIVATE afsim_core CLI11::CLI11)
+# Unity build: every app/*.cpp includes CLI11 (header-only, most of each file's compile time), so
+# the program is compiled as two translation units instead of ten (BENCHMARKS.md, "CI time").
+# Two groups because study_command.cpp and sweep_command.cpp each define a file-local
+# all_cores(). A file-local name defined twice in one group is a "redefinition" error: rename
+# it or move the file to the other group.
+set_target_properties(afsim PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE GROUP)
+foreach(src IN LISTS AFSIM_APP_SOURCES)
+  if(src MATCHES "/(sweep|sensitivity)_command\\.cpp$")
+    set_source_files_properties("${src}" PROPERTIES UNITY_GROUP sweep)
+  else()
+    set_source_files_properties("${src}" PROPERTIES UNITY_GROUP commands)
+  endif()
+endforeach()
 
 if(AFSIM_FUZZ)
   # A fuzz build directory holds the fuzz targets only (tests and benchmarks are built and

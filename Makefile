@@ -28,10 +28,13 @@ test: build
 test-fast: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) -LE fidelity
 
-## Unit tests under AddressSanitizer + UndefinedBehaviorSanitizer.
+## Unit tests under AddressSanitizer + UndefinedBehaviorSanitizer. Compiled with clang
+## (SANITIZE_CXX), which builds this configuration in about 30 % less time than GCC; the normal
+## build stays GCC's, so both compilers' -Werror warnings are checked (BENCHMARKS.md, "CI time").
+SANITIZE_CXX ?= /usr/bin/clang++
 sanitize: deps
 	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Sanitize -DCMAKE_CXX_FLAGS_SANITIZE="-O1 -g1" \
-	  -DAFSIM_SANITIZE=ON -DAFSIM_BUILD_BENCH=OFF
+	  -DCMAKE_CXX_COMPILER=$(SANITIZE_CXX) -DAFSIM_SANITIZE=ON -DAFSIM_BUILD_BENCH=OFF
 	cmake --build build-asan -j $(JOBS)
 	cd build-asan && ctest --output-on-failure -j $(JOBS) -LE fidelity
 
@@ -40,6 +43,8 @@ sanitize: deps
 ## go to build-fuzz/, never into the repository; any finding fails.
 ## FUZZ_SEED=N fixes libFuzzer's random seed (0 = a new one each run); CI uses 1, so a CI run
 ## replays the same mutation sequence from the committed corpus instead of a new random one.
+## With JOBS > 1 the two targets run side by side (one core each), so `make fuzz` takes
+## FUZZ_SECONDS/2; their logs are printed when both have finished (and stay in $(FUZZ_DIR)/).
 FUZZ_SECONDS ?= 60
 FUZZ_SEED ?= 0
 FUZZ_DIR := build-fuzz/fuzz-run
@@ -47,6 +52,11 @@ FUZZ_DIR := build-fuzz/fuzz-run
 FUZZ_TARGET_SECONDS = $(shell s=$$(( $(FUZZ_SECONDS) / 2 )); [ $$s -ge 1 ] || s=1; echo $$s)
 FUZZ_FLAGS = -max_total_time=$(FUZZ_TARGET_SECONDS) -seed=$(FUZZ_SEED) -timeout=10 \
   -max_len=16384 -print_final_stats=1
+FUZZ_CONFIG = UBSAN_OPTIONS=print_stacktrace=1 build-fuzz/fuzz/fuzz_config $(FUZZ_DIR)/corpus \
+  -dict=fuzz/config.dict $(FUZZ_FLAGS) -artifact_prefix=$(FUZZ_DIR)/artifacts/
+FUZZ_RR_FILE = UBSAN_OPTIONS=print_stacktrace=1 build-fuzz/fuzz/fuzz_rr_file \
+  $(FUZZ_DIR)/rr_file-corpus -dict=fuzz/rr_file.dict $(FUZZ_FLAGS) \
+  -artifact_prefix=$(FUZZ_DIR)/artifacts/rr_file-
 fuzz: deps
 	cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=Fuzz -DCMAKE_CXX_FLAGS_FUZZ="-O1 -g" \
 	  -DCMAKE_CXX_COMPILER=/usr/bin/clang++ -DAFSIM_FUZZ=ON -DAFSIM_BUILD_TESTS=OFF \
@@ -55,12 +65,16 @@ fuzz: deps
 	mkdir -p $(FUZZ_DIR)/corpus $(FUZZ_DIR)/rr_file-corpus $(FUZZ_DIR)/artifacts
 	cp -L fuzz/corpus/config/* $(FUZZ_DIR)/corpus/
 	cp -L fuzz/corpus/rr_file/* $(FUZZ_DIR)/rr_file-corpus/
-	UBSAN_OPTIONS=print_stacktrace=1 build-fuzz/fuzz/fuzz_config $(FUZZ_DIR)/corpus \
-	  -dict=fuzz/config.dict $(FUZZ_FLAGS) -artifact_prefix=$(FUZZ_DIR)/artifacts/ \
-	  || { echo "make fuzz: FINDING in fuzz_config, input in $(FUZZ_DIR)/artifacts/ (see fuzz/README.md)"; exit 1; }
-	UBSAN_OPTIONS=print_stacktrace=1 build-fuzz/fuzz/fuzz_rr_file $(FUZZ_DIR)/rr_file-corpus \
-	  -dict=fuzz/rr_file.dict $(FUZZ_FLAGS) -artifact_prefix=$(FUZZ_DIR)/artifacts/rr_file- \
-	  || { echo "make fuzz: FINDING in fuzz_rr_file, input in $(FUZZ_DIR)/artifacts/rr_file-* (see fuzz/README.md)"; exit 1; }
+	@echo '$(FUZZ_CONFIG)'; echo '$(FUZZ_RR_FILE)'
+	@config() { $(FUZZ_CONFIG) > $(FUZZ_DIR)/fuzz_config.log 2>&1; }; \
+	rr_file() { $(FUZZ_RR_FILE) > $(FUZZ_DIR)/fuzz_rr_file.log 2>&1; }; \
+	if [ $(JOBS) -gt 1 ]; then \
+	  config & pid=$$!; rr_file; rr_file_rc=$$?; wait $$pid; config_rc=$$?; \
+	else config; config_rc=$$?; rr_file; rr_file_rc=$$?; fi; \
+	cat $(FUZZ_DIR)/fuzz_config.log $(FUZZ_DIR)/fuzz_rr_file.log; \
+	[ $$config_rc -eq 0 ] || echo "make fuzz: FINDING in fuzz_config, input in $(FUZZ_DIR)/artifacts/ (see fuzz/README.md)"; \
+	[ $$rr_file_rc -eq 0 ] || echo "make fuzz: FINDING in fuzz_rr_file, input in $(FUZZ_DIR)/artifacts/rr_file-* (see fuzz/README.md)"; \
+	[ $$config_rc -eq 0 ] && [ $$rr_file_rc -eq 0 ]
 
 ## Whole-run benchmark against the tight-tolerance and RK4 baselines (see BENCHMARKS.md).
 bench: build

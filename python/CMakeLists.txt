@@ -32,7 +32,16 @@ message(STATUS "afsim Python module: Python ${Python3_VERSION} (${Python3_EXECUT
 
 set(AFSIM_PYTHON_DIR "${CMAKE_BINARY_DIR}/python")
 file(GLOB AFSIM_PYTHON_BINDING_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp")
+# Compiled as one translation unit (unity build): pybind11's headers and the code they
+# instantiate are most of each binding file's compile time. Without link-time optimisation,
+# which pybind11_add_module turns on in Release: with one translation unit it has nothing to
+# optimise across files (the simulation runs in the static library, not LTO-compiled), and
+# it would leave the code generation to a serial link step (BENCHMARKS.md, "CI time").
+if(NOT DEFINED CMAKE_INTERPROCEDURAL_OPTIMIZATION)
+  set(CMAKE_INTERPROCEDURAL_OPTIMIZATION OFF)
+endif()
 pybind11_add_module(_afsim MODULE ${AFSIM_PYTHON_BINDING_SOURCES})
+set_target_properties(_afsim PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
 target_link_libraries(_afsim PRIVATE afsim_core)
 set_target_properties(_afsim PROPERTIES LIBRARY_OUTPUT_DIRECTORY "${AFSIM_PYTHON_DIR}/afsim")
 

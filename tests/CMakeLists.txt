@@ -1,20 +1,59 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# One executable per test file, discovered with gtest_discover_tests.
+# GCC defines __SANITIZE_ADDRESS__ under -fsanitize=address, and the tests look for it
+# (support/allocation_counter.hpp, sweep/test_sweep_cli.cpp); clang 14 only answers
+# __has_feature(address_sanitizer), so a clang sanitizer build (`make sanitize`) defines it.
+if(AFSIM_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  add_compile_definitions(__SANITIZE_ADDRESS__=1)
+endif()
+
+# GoogleTest and the standard headers the test files use, precompiled once per build directory
+# (the object library afsim_test_pch, same flags as the tests) and reused by every test
+# executable: parsing them was about 1 s of each test file's compile, in both CI builds
+# (BENCHMARKS.md, "CI time"). The test files still include what they use.
+file(CONFIGURE OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/afsim_test_pch.cpp"
+  CONTENT "// Anchor of the precompiled test header (tests/CMakeLists.txt).\n")
+add_library(afsim_test_pch OBJECT "${CMAKE_CURRENT_BINARY_DIR}/afsim_test_pch.cpp")
+target_precompile_headers(afsim_test_pch PRIVATE
+  <gtest/gtest.h> <algorithm> <cmath> <cstdio> <cstdlib> <filesystem> <fstream> <functional>
+  <map> <memory> <optional> <sstream> <string> <string_view> <vector>)
+
+# One executable per test file. The normal build registers each GoogleTest test as a CTest test
+# (gtest_discover_tests). The sanitizer build registers each executable as one CTest test
+# instead: a sanitized process takes about 0.1 s to start and exit, and there are ~460 tests in
+# 45 executables. It also skips the fidelity tests, which `make sanitize` does not run.
 file(GLOB_RECURSE AFSIM_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*/test_*.cpp")
+set(AFSIM_TEST_TARGETS afsim_test_pch)
 foreach(src IN LISTS AFSIM_TEST_SOURCES)
   get_filename_component(name "${src}" NAME_WE)
   get_filename_component(dir "${src}" DIRECTORY)
   get_filename_component(label "${dir}" NAME)
+  if(AFSIM_SANITIZE AND label STREQUAL "fidelity")
+    continue()
+  endif()
   add_executable(${name} "${src}")
-  target_link_libraries(${name} PRIVATE afsim_core GTest::gtest GTest::gtest_main)
-  target_include_directories(${name} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
-  target_compile_definitions(${name} PRIVATE
+  target_precompile_headers(${name} REUSE_FROM afsim_test_pch)
+  list(APPEND AFSIM_TEST_TARGETS ${name})
+  add_dependencies(${name} afsim)
+  if(AFSIM_SANITIZE)
+    add_test(NAME ${name} COMMAND ${name} --gtest_brief=1)
+    set_tests_properties(${name} PROPERTIES LABELS "${label}")
+  else()
+    gtest_discover_tests(${name} PROPERTIES LABELS "${label}" DISCOVERY_TIMEOUT 60)
+  endif()
+endforeach()
+foreach(target IN LISTS AFSIM_TEST_TARGETS)
+  if(AFSIM_SANITIZE)
+    target_compile_options(${target} PRIVATE -O0)
+  else()
+    target_compile_options(${target} PRIVATE $<$<CONFIG:Release>:-O1>)
+  endif()
+  target_link_libraries(${target} PRIVATE afsim_core GTest::gtest GTest::gtest_main)
+  target_include_directories(${target} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+  target_compile_definitions(${target} PRIVATE
     AFSIM_BINARY="$<TARGET_FILE:afsim>"
     AFSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-  add_dependencies(${name} afsim)
-  gtest_discover_tests(${name} PROPERTIES LABELS "${label}" DISCOVERY_TIMEOUT 60)
 endforeach()
 # The MPI half of tests/sweep/test_sweep_cli.cpp (threaded and `mpirun -n 2` sweeps write the
 # same cases.csv) runs when afsim is built with MPI; it is skipped otherwise.
