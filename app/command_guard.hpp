@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "afsim/figures/figure_set.hpp"
 #include "afsim/input/config_loader.hpp"
 #include "afsim/output/atomic_file.hpp"
 #include "afsim/simulation/run.hpp"
@@ -13,6 +14,17 @@
 namespace afsim::app {
 
 inline void fail_line(const std::string& msg) { std::cerr << "afsim: error: " << msg << '\n'; }
+
+/// Before any simulation of a command that draws figures: gnuplot must be on PATH, or the
+/// command stops at once as an input error (exit 2), naming `alternative` (e.g. "add
+/// --no-figures"), instead of failing after the whole simulation.
+inline void require_gnuplot_before_simulating(const std::string& alternative) {
+  try {
+    require_gnuplot();
+  } catch (const std::runtime_error& e) {
+    throw ConfigError(std::string(e.what()) + ", or " + alternative);
+  }
+}
 
 /// Runs `body` (which returns an exit code) and turns an exception into its message and code.
 template <class F>

@@ -9,15 +9,19 @@
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <set>
+#include <string>
 #include <thread>
 
 #include "afsim/figures/comparison_figures.hpp"
 #include "afsim/output/atomic_file.hpp"
+#include "afsim/output/output_directory.hpp"
 #include "afsim/study/rhythm_comparison.hpp"
 #include "afsim/study/study_outputs.hpp"
 #include "command_guard.hpp"
 #include "commands.hpp"
 #include "model_options.hpp"
+#include "option_checks.hpp"
 #include "progress_display.hpp"
 
 namespace afsim::app {
@@ -61,6 +65,7 @@ struct CompareCommand {
   std::optional<double> trace_hr_bpm;
   bool quiet = false;
   bool no_figures = false;
+  bool force = false;
 
   /// The heart rate of the P_lv(t) figure: --trace-hr, else the listed rate nearest 75 bpm.
   double figure_trace_hr() const {
@@ -89,6 +94,8 @@ struct CompareCommand {
     const std::filesystem::path dir(out);
     // Inputs are checked before the output directory exists (no directory for a bad input).
     with_sinus_rhythm(req.base);
+    if (!no_figures) require_gnuplot_before_simulating("add --no-figures");
+    claim_output_directory(dir, OutputCommand::compare, force);
     const auto created = prepare_output_directory(dir);
     req.out = dir;
     try {
@@ -101,6 +108,10 @@ struct CompareCommand {
             display.update(static_cast<std::size_t>(rhythm) * hrs.size() + i, done);
           });
       display.finish();
+      std::set<std::string> rate_dirs;
+      for (double hr : hrs) rate_dirs.insert(heart_rate_dir_name(hr));
+      remove_stale_outputs(dir, OutputCommand::compare, force,
+                           {"compare.csv", "compare.md", "summary.json", "af", "nsr"}, rate_dirs);
       // Figures first (they read the per-run traces): if they fail, no table is written.
       if (!no_figures) render_comparison_figures(dir, {hrs, &r.table, figure_trace_hr()});
       write_comparison_outputs(dir, r, threads);
@@ -136,19 +147,22 @@ Command add_compare_command(CLI::App& app) {
   st->model.add_to(cmd, false, false, true);
   cmd->add_option("--hr", st->hrs, "Mean heart rates [bpm], comma-separated")
       ->delimiter(',')
-      ->check(CLI::Range(20.0, 250.0))
+      ->check(number_in(20.0, 250.0, "bpm"))
       ->capture_default_str()
       ->excludes(st->model.rr_file_option);
   cmd->add_option("--threads", st->threads, "Runs in parallel (default: all cores)")
-      ->check(CLI::Range(1, 256));
-  cmd->add_option("--out", st->out, "Output directory")->capture_default_str();
+      ->check(whole_number_in(1, kMaxThreads));
+  cmd->add_option("--out", st->out, "Output directory (created if missing)")->capture_default_str();
   cmd->add_option("--trace-beats", st->trace_beats, "trace.csv beats per run")
-      ->check(CLI::Range(std::int64_t{0}, std::int64_t{10000}));
+      ->check(whole_number_in(0, kMaxTraceBeats))
+      ->capture_default_str();
   cmd->add_option("--trace-hr", st->trace_hr_bpm,
                   "Heart rate of the P_lv(t) figure (default: the listed rate nearest 75 bpm)")
       ->excludes(st->model.rr_file_option);
-  cmd->add_flag("--quiet", st->quiet, "No progress display and no summary");
+  cmd->add_flag("--quiet", st->quiet, "Print only errors and warnings (no progress, no summary)");
   cmd->add_flag("--no-figures", st->no_figures, "Do not render the figures (gnuplot)");
+  cmd->add_flag("--force", st->force,
+                "Replace the outputs of another afsim command (run, study, sweep) in --out");
   return {cmd, [st] { return guarded([&] { return st->execute(); }); }};
 }
 

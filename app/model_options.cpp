@@ -5,16 +5,26 @@
 #include "afsim/model/parameter_schema.hpp"
 #include "afsim/rhythm/rr_generator.hpp"
 #include "afsim/rhythm/rr_series.hpp"
+#include "option_checks.hpp"
 
 namespace afsim::app {
 
 namespace {
-/// "af (EMG RR), nsr (Gaussian RR), ..." from the library's list of rhythms.
-std::string rhythm_help() {
+/// "af (EMG RR), nsr (Gaussian RR), ..." from the library's list of rhythms; without
+/// "recorded" for a command without --rr-file (a recorded rhythm needs its file).
+std::string rhythm_help(bool with_recorded) {
   std::string s;
   for (const auto& [name, kind] : kRhythmKinds)
-    s += (s.empty() ? "" : ", ") + std::string(name) + " (" + rhythm_kind_description(kind) + ")";
+    if (with_recorded || kind != RhythmKind::recorded)
+      s += (s.empty() ? "" : ", ") + std::string(name) + " (" + rhythm_kind_description(kind) + ")";
   return s;
+}
+
+std::vector<std::string> rhythm_names(bool with_recorded) {
+  std::vector<std::string> names;
+  for (const auto& [name, kind] : kRhythmKinds)
+    if (with_recorded || kind != RhythmKind::recorded) names.emplace_back(name);
+  return names;
 }
 }  // namespace
 
@@ -29,23 +39,23 @@ void ModelOptions::add_to(CLI::App* cmd, bool with_hr, bool with_rhythm, bool wi
                   "Override one key, e.g. --set heart.lv.E_active_mmHg_per_ml=2.5 (repeatable)");
   CLI::Option* rhythm_opt = nullptr;
   if (with_rhythm)
-    rhythm_opt = cmd->add_option("--rhythm", shortcuts.rhythm, rhythm_help())
-                     ->check(CLI::IsMember(choice_names(kRhythmKinds)));
+    rhythm_opt = cmd->add_option("--rhythm", shortcuts.rhythm,
+                                 "RR law, and the atria with it: af makes the atria passive, nsr "
+                                 "active (unless --set activation.atria_active=...); fixed and "
+                                 "recorded keep the preset's. " +
+                                     rhythm_help(with_rr_file))
+                     ->check(CLI::IsMember(rhythm_names(with_rr_file)));
   CLI::Option* hr_opt = nullptr;
   if (with_hr)
     hr_opt = cmd->add_option("--hr", shortcuts.hr_bpm,
                              "Mean heart rate [bpm] (AF's default RR law at cv 0.24: 49.4-160.8; "
                              "rhythm.af_law = \"exponential_share\" exists at every rate)")
-                 ->check(CLI::Number)
-                 ->check(CLI::Range(20.0, 250.0));
+                 ->check(number_in(20.0, 250.0, "bpm"));
   auto* beats_opt = cmd->add_option("--beats", shortcuts.beats, "Beats collected into statistics")
-                        ->check(CLI::Number)
-                        ->check(CLI::Range(std::int64_t{1}, std::int64_t{100000000}));
+                        ->check(whole_number_in(1, 100000000));
   cmd->add_option("--transient", shortcuts.transient, "Beats simulated and discarded first")
-      ->check(CLI::Number)
-      ->check(CLI::Range(std::int64_t{0}, std::int64_t{1000000}));
-  cmd->add_option("--seed", shortcuts.seed, "Seed of the random RR stream")
-      ->check(CLI::NonNegativeNumber);
+      ->check(whole_number_in(0, 1000000));
+  cmd->add_option("--seed", shortcuts.seed, "Seed of the random RR stream")->check(seed_number());
   if (!with_rr_file) return;
   // A recorded rhythm fixes the rhythm, its rate and the beat count (README.md, "Recorded RR
   // series"), so --rhythm, --hr and --beats cannot go with it.

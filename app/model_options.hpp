@@ -22,7 +22,8 @@ struct ModelOptions {
 
   /// Registers the options on `cmd`. with_hr: a single --hr (run, params); commands that take
   /// a list of heart rates register their own. with_rhythm: --rhythm (compare sets the
-  /// rhythms itself). with_rr_file: --rr-file, --rr-column, --rr-unit.
+  /// rhythms itself). with_rr_file: --rr-file, --rr-column, --rr-unit (without them --rhythm
+  /// does not offer "recorded", which needs its file).
   void add_to(CLI::App* cmd, bool with_hr = true, bool with_rhythm = true,
               bool with_rr_file = true);
   /// The --rr-file option after add_to (null without it), for a command's own exclusions.

@@ -1,18 +1,25 @@
 // afsim run: one rhythm at one heart rate (README.md, "afsim run").
+#include <unistd.h>
+
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <set>
+#include <string>
 
 #include "afsim/analysis/index_catalog.hpp"
 #include "afsim/figures/run_figures.hpp"
 #include "afsim/output/atomic_file.hpp"
+#include "afsim/output/output_directory.hpp"
 #include "afsim/output/run_output.hpp"
 #include "afsim/simulation/run.hpp"
 #include "command_guard.hpp"
 #include "commands.hpp"
 #include "model_options.hpp"
+#include "option_checks.hpp"
+#include "progress_display.hpp"
 
 namespace afsim::app {
 
@@ -44,11 +51,12 @@ constexpr std::int64_t kFigureTraceBeats = 5;
 
 struct RunCommand {
   ModelOptions model;
-  std::string out;
+  std::string out = "run";
   std::optional<std::int64_t> trace_beats;
   double trace_dt_s = 1e-3;
   bool quiet = false;
   bool figures = false;
+  bool force = false;
 
   int execute() {
     const Parameters p = model.resolve();
@@ -59,7 +67,9 @@ struct RunCommand {
           "--figures draws the PV loops of the traced beats: --trace-beats 0 "
           "leaves none (give --trace-beats K > 0 or leave it out)");
     const std::int64_t traced = trace_beats.value_or(figures ? kFigureTraceBeats : 0);
+    if (figures) require_gnuplot_before_simulating("leave out --figures");
     const std::filesystem::path dir(out);
+    claim_output_directory(dir, OutputCommand::run, force);
     const auto created = prepare_output_directory(dir);
     try {
       BeatsCsvWriter beats(dir / "beats.csv", p);
@@ -71,7 +81,14 @@ struct RunCommand {
       opt.trace_beats = traced;
       opt.trace_dt_s = trace_dt_s;
       opt.on_beat = [&beats](const BeatRecord& r) { beats.write(r); };
+      ProgressDisplay display("run", heart_rate_labels({p.rhythm.hr_bpm}), p.simulation.beats,
+                              !quiet && ::isatty(2));
+      opt.on_progress = [&display](std::int64_t done, std::int64_t) { display.update(0, done); };
       const RunSummary s = run_simulation(p, opt);
+      display.finish();
+      std::set<std::string> written = {"beats.csv", "summary.json"};
+      if (trace) written.insert("trace.csv");
+      remove_stale_outputs(dir, OutputCommand::run, force, written);
       AtomicFile summary(dir / "summary.json");
       summary.stream() << summary_to_json(s, p).dump(2) << '\n';
       beats.commit();
@@ -99,13 +116,17 @@ Command add_run_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "run", "Simulate one rhythm at one heart rate; write beats.csv, summary.json [, trace.csv]");
   state->model.add_to(cmd);
-  cmd->add_option("--out", state->out, "Output directory (created if missing)")->required();
+  cmd->add_option("--out", state->out, "Output directory (created if missing)")
+      ->capture_default_str();
   cmd->add_option("--trace-beats", state->trace_beats,
                   "Write trace.csv for the first K collected beats")
-      ->check(CLI::Range(std::int64_t{0}, std::int64_t{100000}));
+      ->check(whole_number_in(0, kMaxTraceBeats));
   cmd->add_option("--trace-dt", state->trace_dt_s, "Trace sampling interval [s]")
-      ->check(CLI::Range(1e-6, 0.1));
-  cmd->add_flag("--quiet", state->quiet, "Do not print the summary table");
+      ->check(number_in(1e-6, 0.1, "s"));
+  cmd->add_flag("--quiet", state->quiet,
+                "Print only errors and warnings (no progress, no summary)");
+  cmd->add_flag("--force", state->force,
+                "Replace the outputs of another afsim command (study, compare, sweep) in --out");
   cmd->add_flag("--figures", state->figures,
                 "Draw figures/ with gnuplot: PV loops of the traced beats (default 5), RR series "
                 "and RR histogram");

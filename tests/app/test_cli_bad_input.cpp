@@ -13,6 +13,7 @@
 #include <cerrno>
 #include <chrono>
 #include <csignal>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -415,10 +416,11 @@ TEST_F(CliBadInput, MissingOptionValue) {
   expect_input_error({"run", "--beats", "2", "--hr"}, {"--hr"});
 }
 
-TEST_F(CliBadInput, MissingOut) {
-  const RunResult r = run_afsim({"run", "--beats", "2"}, root_);
+TEST_F(CliBadInput, SweepWithoutOut) {
+  const RunResult r =
+      run_afsim({"sweep", "--grid", "rhythm.hr_bpm=70:80:2", "--beats", "2"}, root_);
   EXPECT_EQ(r.exit_code, 2);
-  const std::string line = single_line(r.err, "afsim run without --out");
+  const std::string line = single_line(r.err, "afsim sweep without --out");
   EXPECT_NE(line.find("--out"), std::string::npos) << line;
   std::cout << "[ stderr   ] " << line << '\n';
 }
@@ -619,9 +621,11 @@ TEST_F(CliBadInput, RrFileMeanHeartRateAboveTheRange) {
 TEST_F(CliBadInput, StudyWithRrFile) {
   const fs::path f = root_ / "rr.txt";
   write_text(f, "0.8\n0.9\n");
+  // Not offered by `study --help` (nor --rhythm recorded), but named if given.
   expect_input_error({"study", "--rr-file", f.string(), "--quiet", "--no-figures"},
-                     {"the rate study sets the heart rate of each run, but a recorded RR series (" +
-                      f.string() + ") has its own"});
+                     {"--rr-file: the rate study sets the heart rate of each run, but a recorded "
+                      "RR series has its own: play it back with afsim run --rr-file, or beside "
+                      "sinus rhythm with afsim compare --rr-file"});
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -673,6 +677,49 @@ TEST_F(CliBadInput, SimulationFailureLeavesNoOutput) {
   const std::string line = single_line(r.err, "solver failure");
   EXPECT_NE(line.find("simulation failed"), std::string::npos) << line;
   EXPECT_FALSE(fs::exists(out)) << "left " << describe(listing(out));
+}
+
+// A heart that does not beat (a 100x slip of the LV's passive elastance: the ventricle never
+// ejects, so no beat has an end-systole) is a failed run, not a table of NaN.
+TEST_F(CliBadInput, HeartThatDoesNotBeatIsARunFailure) {
+  const fs::path out = root_ / "out";
+  const RunResult r = run_afsim({"run", "--set", "heart.lv.E_passive_mmHg_per_ml=14", "--beats",
+                                 "20", "--transient", "5", "--out", out.string()},
+                                root_);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  const std::string line = single_line(r.err, "no complete beat");
+  EXPECT_NE(line.find("simulation failed: no collected beat is complete: of 20 beats, 20 had no "
+                      "aortic valve closure (end-systole)"),
+            std::string::npos)
+      << line;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  EXPECT_FALSE(fs::exists(out)) << "left " << describe(listing(out));
+}
+
+// Without gnuplot, a command that draws figures stops before simulating (exit 2, the way out in
+// its one line) instead of simulating everything and failing with exit 1 and no tables.
+TEST_F(CliBadInput, MissingGnuplotIsRefusedBeforeSimulating) {
+  const char* old_path = std::getenv("PATH");
+  const std::string saved = old_path ? old_path : "";
+  ::setenv("PATH", (root_ / "no-such-bin").c_str(), 1);
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"study", "--hr", "75", "--beats", "3", "--transient", "1"}, "add --no-figures"},
+      {{"compare", "--hr", "75", "--beats", "3", "--transient", "1"}, "add --no-figures"},
+      {{"run", "--beats", "3", "--transient", "1", "--figures"}, "leave out --figures"}};
+  for (const auto& [args, way_out] : cases) {
+    const fs::path out = root_ / ("out-" + args[0]);
+    std::vector<std::string> a = args;
+    a.insert(a.end(), {"--out", out.string()});
+    const RunResult r = run_afsim(a, root_);
+    EXPECT_EQ(r.exit_code, 2) << join(a) << ": " << r.err;
+    const std::string line = single_line(r.err, join(a));
+    EXPECT_NE(line.find("gnuplot not found: install gnuplot-nox (scripts/install-deps.sh), or " +
+                        way_out),
+              std::string::npos)
+        << line;
+    EXPECT_FALSE(fs::exists(out)) << join(a);
+  }
+  ::setenv("PATH", saved.c_str(), 1);
 }
 
 TEST_F(CliBadInput, StepLimitHoldsPerBeatInAStudyWithTraces) {

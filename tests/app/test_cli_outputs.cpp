@@ -386,4 +386,63 @@ TEST_F(CliOutputs, ExistingOutputsReplacedOnlyOnSuccess) {
   EXPECT_EQ(read_text(out / "notes.txt"), "mine\n");
 }
 
+// ---------------------------------------------------------------------------------------------
+// An output directory holds one command's outputs (output/output_directory.hpp)
+
+TEST_F(CliOutputs, SecondRunReplacesTheFirstRunsTraceAndFigures) {
+  const fs::path out = run_ok("out", "7", {"--quiet", "--trace-beats", "2", "--figures"});
+  ASSERT_TRUE(fs::exists(out / "trace.csv"));
+  ASSERT_TRUE(fs::is_directory(out / "figures"));
+  write_text(out / "notes.txt", "mine\n");
+  run_ok("out", "8");
+  // Only what the second run wrote, and the user's own file.
+  EXPECT_EQ(listing(out), (std::set<std::string>{"beats.csv", "notes.txt", "summary.json"}));
+  EXPECT_EQ(json::parse(read_text(out / "summary.json")).at("seed"), 8);
+}
+
+TEST_F(CliOutputs, StudyIntoARunDirectoryIsRefusedUnlessForced) {
+  const fs::path out = run_ok("out", "7", {"--quiet", "--trace-beats", "1"});
+  const std::string beats = read_text(out / "beats.csv");
+  const std::vector<std::string> study = {
+      "study",         "--hr", "75",           "--beats", "5",     "--transient", "2",
+      "--trace-beats", "0",    "--no-figures", "--quiet", "--out", out.string()};
+  const RunResult refused = run_afsim(study, root_);
+  EXPECT_EQ(refused.exit_code, 2) << refused.err;
+  EXPECT_NE(refused.err.find("holds the outputs of `afsim run` (beats.csv): choose another --out, "
+                             "or add --force"),
+            std::string::npos)
+      << refused.err;
+  EXPECT_EQ(std::count(refused.err.begin(), refused.err.end(), '\n'), 1) << refused.err;
+  EXPECT_EQ(listing(out), (std::set<std::string>{"beats.csv", "summary.json", "trace.csv"}));
+  EXPECT_EQ(read_text(out / "beats.csv"), beats);
+
+  std::vector<std::string> forced = study;
+  forced.push_back("--force");
+  const RunResult r = run_afsim(forced, root_);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(listing(out), (std::set<std::string>{"fidelity.csv", "fidelity.md", "hr_75",
+                                                 "summary.json", "table1.csv", "table1.md"}));
+  // And back: a run into the study's directory is refused the same way.
+  const RunResult back = run_afsim(
+      {"run", "--beats", "5", "--transient", "2", "--quiet", "--out", out.string()}, root_);
+  EXPECT_EQ(back.exit_code, 2) << back.err;
+  EXPECT_NE(back.err.find("holds the outputs of `afsim study`"), std::string::npos) << back.err;
+}
+
+TEST_F(CliOutputs, StudyAtOtherRatesRemovesTheEarlierRates) {
+  const fs::path out = root_ / "study";
+  const auto study = [&](const std::string& hrs) {
+    const RunResult r =
+        run_afsim({"study", "--hr", hrs, "--beats", "4", "--transient", "1", "--trace-beats", "0",
+                   "--no-figures", "--quiet", "--out", out.string()},
+                  root_);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+  };
+  study("70,90");
+  EXPECT_TRUE(fs::is_directory(out / "hr_70"));
+  study("90");
+  EXPECT_FALSE(fs::exists(out / "hr_70"));
+  EXPECT_TRUE(fs::is_directory(out / "hr_90"));
+}
+
 }  // namespace

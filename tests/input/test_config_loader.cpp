@@ -233,13 +233,59 @@ TEST_F(ConfigLoader, NsrDiffersFromTheAfPresetOnlyInRhythmAndAtria) {
   for (const auto& [k, v] : af.words)
     if (nsr.words.at(k) != v) differing.insert(k);
   for (const auto& k : differing) EXPECT_TRUE(about_rhythm_or_atria(k)) << k;
-  // What does differ: active atria, Gaussian RR, and the atrial contraction over the last eighth
-  // of the beat (Scarsoglio 2014 Online Resource 1 as re-implemented; KS: 0.92 / 0.09).
-  EXPECT_EQ(differing,
-            (std::set<std::string>{"activation.atria_active", "activation.atrial_onset_fraction",
-                                   "activation.atrial_duration_fraction", "rhythm.kind"}));
+  // What does differ: active atria and Gaussian RR. The atrial contraction over the last eighth
+  // of the beat (Scarsoglio 2014 Online Resource 1 as re-implemented; KS: 0.92 / 0.09) is the
+  // AF preset's own timing for active atria, so that a rhythm that brings its atria gives the
+  // same heart as the preset (RhythmBringsItsAtria).
+  EXPECT_EQ(differing, (std::set<std::string>{"activation.atria_active", "rhythm.kind"}));
   EXPECT_DOUBLE_EQ(nsr.numbers.at("activation.atrial_onset_fraction"), 0.875);
   EXPECT_DOUBLE_EQ(nsr.numbers.at("activation.atrial_duration_fraction"), 0.125);
+}
+
+// A rhythm brings its atria (docs/model.md section 7.2a): sinus rhythm set over the AF preset is
+// the nsr preset, AF over the nsr preset is the AF preset, whichever layer sets the rhythm; an
+// explicit atria_active in the same or a later layer wins; fixed and recorded keep the atria.
+TEST_F(ConfigLoader, RhythmBringsItsAtria) {
+  const std::string af_dump = parameters_to_toml(load_parameters(with_preset("anselmino2015-af")));
+  const std::string nsr_dump = parameters_to_toml(load_parameters(with_preset("nsr")));
+  const auto without_name = [](std::string dump) { return dump.substr(dump.find("\n[")); };
+  const auto dump_of = [&](const ConfigRequest& r) {
+    return without_name(parameters_to_toml(load_parameters(r)));
+  };
+  // --rhythm nsr (a typed shortcut), --set rhythm.kind="nsr", a config file's [rhythm] kind.
+  ConfigRequest typed;
+  typed.overrides.emplace_back("rhythm.kind", std::string("nsr"), "--rhythm");
+  EXPECT_EQ(dump_of(typed), without_name(nsr_dump));
+  EXPECT_EQ(dump_of(with_overrides({"rhythm.kind = \"nsr\""})), without_name(nsr_dump));
+  EXPECT_EQ(dump_of(file_request("base = \"anselmino2015-af\"\n[rhythm]\nkind = \"nsr\"\n")),
+            without_name(nsr_dump));
+  // The reverse: AF over the nsr preset.
+  ConfigRequest af_over_nsr = with_preset("nsr");
+  af_over_nsr.overrides.emplace_back("rhythm.kind", std::string("af"), "--rhythm");
+  EXPECT_EQ(dump_of(af_over_nsr), without_name(af_dump));
+  // An explicit choice of the atria in the same layer (the overrides, in either order) wins.
+  for (const auto& overrides :
+       {std::vector<ConfigOverride>{"activation.atria_active = false", "rhythm.kind = \"nsr\""},
+        std::vector<ConfigOverride>{"rhythm.kind = \"nsr\"", "activation.atria_active = false"}}) {
+    ConfigRequest r;
+    r.overrides = overrides;
+    const Parameters p = load_parameters(r);
+    EXPECT_EQ(p.rhythm.kind, RhythmKind::nsr);
+    EXPECT_FALSE(p.activation.atria_active);
+  }
+  EXPECT_FALSE(load_parameters(file_request("base = \"anselmino2015-af\"\n[activation]\n"
+                                            "atria_active = false\n[rhythm]\nkind = \"nsr\"\n"))
+                   .activation.atria_active);
+  // The config file's atria, set over by a rhythm on the command line, follow the rhythm.
+  ConfigRequest later = file_request("base = \"nsr\"\n[activation]\natria_active = true\n");
+  later.overrides.emplace_back("rhythm.kind", std::string("af"), "--rhythm");
+  EXPECT_FALSE(load_parameters(later).activation.atria_active);
+  // fixed keeps the atria it finds: passive over the AF preset, active over nsr and KS.
+  EXPECT_FALSE(
+      load_parameters(with_overrides({"rhythm.kind = \"fixed\""})).activation.atria_active);
+  ConfigRequest fixed_nsr = with_preset("nsr");
+  fixed_nsr.overrides.emplace_back("rhythm.kind = \"fixed\"");
+  EXPECT_TRUE(load_parameters(fixed_nsr).activation.atria_active);
 }
 
 TEST_F(ConfigLoader, UserFileWithNsrBaseInheritsNsrKeys) {

@@ -30,6 +30,10 @@ struct Value {
   /// Directory against which a relative path value resolves: the config file's; empty (the
   /// working directory) for presets and overrides.
   std::filesystem::path directory;
+  /// Which layer gave the value: 0 the preset (with its base chain), 1 the config file, 2 the
+  /// overrides (--set, shortcuts, a sweep's columns: one layer, whatever their order). A rhythm
+  /// brings its atria only over an earlier layer's atria.
+  int layer = 0;
   bool is_number() const {
     return std::holds_alternative<double>(v) || std::holds_alternative<std::int64_t>(v);
   }
@@ -507,6 +511,23 @@ void load_recorded_rhythm(
   set_recorded_series(p, std::move(series));
 }
 
+/// A rhythm brings its atria (docs/model.md section 7.2a): a layer that sets rhythm.kind = "af"
+/// makes the atria passive and "nsr" active, unless activation.atria_active is set in the same
+/// layer or a later one (the layers: preset, config file, overrides). So `--rhythm nsr` on the AF
+/// preset is the nsr preset, `--preset nsr --rhythm af` the AF one, and `--rhythm nsr --set
+/// activation.atria_active=false` sinus RR with passive atria; "fixed" and "recorded" keep the
+/// atria they find.
+void bring_rhythm_atria(FlatConfig& cfg) {
+  const auto kind = cfg.find("rhythm.kind");
+  const auto atria = cfg.find("activation.atria_active");
+  if (kind == cfg.end() || atria == cfg.end() || atria->second.layer >= kind->second.layer) return;
+  const auto* name = std::get_if<std::string>(&kind->second.v);
+  if (!name || (*name != "af" && *name != "nsr")) return;
+  atria->second.v = *name == "nsr";
+  atria->second.origin = kind->second.origin;
+  atria->second.layer = kind->second.layer;
+}
+
 /// The one loading path: `file_text` is the config file's contents (named `file_name` in
 /// messages), or nullopt when there is no config file.
 Parameters load_layers(const ConfigRequest& req, std::optional<std::string_view> file_text,
@@ -527,12 +548,17 @@ Parameters load_layers(const ConfigRequest& req, std::optional<std::string_view>
 
   FlatConfig cfg;
   if (base) cfg = resolve_preset(*base);
-  for (auto& [k, v] : file_layer) cfg[k] = v;
+  for (auto& [k, v] : file_layer) {
+    cfg[k] = v;
+    cfg[k].layer = 1;
+  }
+  constexpr int kOverrideLayer = 2;
   for (const auto& typed_or_text : req.overrides) {
     if (typed_or_text.typed()) {
       Value v;
       v.v = typed_or_text.value;
       v.origin = typed_or_text.origin;
+      v.layer = kOverrideLayer;
       user_keys.insert(typed_or_text.key);
       cfg[typed_or_text.key] = std::move(v);
       continue;
@@ -540,17 +566,19 @@ Parameters load_layers(const ConfigRequest& req, std::optional<std::string_view>
     const std::string& o = typed_or_text.text;
     if (o.find('=') == std::string::npos)
       throw ConfigError("--set '" + o + "': expected KEY=VALUE, e.g. rhythm.hr_bpm=90");
-    FlatConfig layer = parse_toml(o, "--set '" + o + "'");
+    FlatConfig set_layer = parse_toml(o, "--set '" + o + "'");
     // The base is resolved before the overrides apply, so it cannot be one of them.
-    if (layer.count("base"))
+    if (set_layer.count("base"))
       throw ConfigError(
-          layer.at("base").origin +
+          set_layer.at("base").origin +
           ": 'base' cannot be set with --set (use --preset, or base = in the config)");
-    for (auto& [k, v] : layer) {
+    for (auto& [k, v] : set_layer) {
       user_keys.insert(k);
+      v.layer = kOverrideLayer;
       cfg[k] = v;
     }
   }
+  bring_rhythm_atria(cfg);
 
   Parameters p;
   Loader loader{cfg, {}};

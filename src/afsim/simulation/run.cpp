@@ -41,6 +41,7 @@ RunSummary run_simulation(const Parameters& p, const RunOptions& opt) {
   RunningStats rr;
   std::vector<BeatMeasurements> done;
   std::int64_t started = 0, completed = 0;
+  std::int64_t without_end_systole = 0, without_end_diastole = 0;
   State previous_onset = integ.state();
   const double V0_lv = p.heart.lv.V0_ml;
 
@@ -86,6 +87,8 @@ RunSummary run_simulation(const Parameters& p, const RunOptions& opt) {
           complete = false;
       }
       if (!complete) ++out.incomplete_beats;
+      without_end_systole += !m.has_end_systole;
+      without_end_diastole += !m.has_end_diastole;
       for (std::size_t s = 0; s < kSignalCount; ++s)
         temporal[s].add_interval(m.rr_s, m.integral_x[s], m.integral_x2[s]);
       if (opt.on_beat) opt.on_beat(rec);
@@ -93,6 +96,14 @@ RunSummary run_simulation(const Parameters& p, const RunOptions& opt) {
     }
   }
 
+  if (out.incomplete_beats == p.simulation.beats)
+    throw NoCompleteBeat("no collected beat is complete: of " + std::to_string(p.simulation.beats) +
+                         " beats, " + std::to_string(without_end_systole) +
+                         " had no aortic valve closure (end-systole) and " +
+                         std::to_string(without_end_diastole) +
+                         " no mitral valve closure (end-diastole), so every per-beat index is "
+                         "undefined; the heart did not beat with these parameters (afsim params "
+                         "shows them)");
   for (std::size_t i = 0; i < kIndexCount; ++i) {
     if (index_catalog()[i].kind == IndexKind::per_beat)
       out.indexes[i] = {per_beat[i].mean(), per_beat[i].sd(), per_beat[i].count()};

@@ -21,6 +21,14 @@ class Interrupted : public std::runtime_error {
   Interrupted() : std::runtime_error("interrupted") {}
 };
 
+/// Raised when no collected beat is complete (every one lacks an end-systole or an
+/// end-diastole, so every per-beat index is undefined): the heart did not beat, which is a
+/// failed run, not a result. A SolverError, so commands and sweeps report it as one.
+class NoCompleteBeat : public SolverError {
+ public:
+  using SolverError::SolverError;
+};
+
 struct BeatRecord {
   std::int64_t beat = 0;  ///< 1-based among collected beats
   double onset_s = 0;
@@ -65,6 +73,8 @@ struct RunSummary {
   double wall_seconds = 0;
 };
 
+/// Throws NoCompleteBeat when every collected beat is incomplete, SolverError when the
+/// integration fails, Interrupted when options.cancel is set.
 RunSummary run_simulation(const Parameters& p, const RunOptions& options = {});
 
 }  // namespace afsim

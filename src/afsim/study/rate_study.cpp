@@ -130,8 +130,11 @@ std::vector<StudyRun> rate_study_runs(const Parameters& base, const std::vector<
                                       const std::string& label_prefix) {
   // The study sets the heart rate of each run; a recorded series has its own.
   if (base.rhythm.kind == RhythmKind::recorded)
-    throw ConfigError("the rate study sets the heart rate of each run, but a recorded RR series (" +
-                      base.rhythm.rr_file + ") has its own: play it back with afsim run --rr-file");
+    throw ConfigError(
+        "the rate study sets the heart rate of each run, but a recorded RR series (" +
+        base.rhythm.rr_file +
+        ") has its own: play it back with afsim run --rr-file, or beside sinus rhythm with "
+        "afsim compare --rr-file");
   std::vector<StudyRun> runs;
   // Parameters of every heart rate are resolved and validated before anything runs.
   for (double hr : hr_bpm) {

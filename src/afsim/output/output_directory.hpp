@@ -1,0 +1,44 @@
+#pragma once
+// An output directory holds the outputs of one command (`afsim run`, `study`, `compare`,
+// `sweep` / `sensitivity`), never a mix. Each command owns a fixed set of entries (files and
+// directories, OutputCommand below); the other names in a directory are the user's and are never
+// touched. Before simulating, a command claims its --out directory: a directory that holds
+// another command's outputs is refused (OutputError: exit 2, nothing changed) unless --force.
+// Once its simulation has succeeded, before it commits its files and draws its figures, it
+// removes the entries of the earlier outputs that it will not write this time (a run's
+// trace.csv from a traced run before, a study's hr_110/ from a study at other rates, every
+// earlier figures/, which is drawn anew or not at all; with --force another command's files), so
+// what the directory holds is exactly this command's outputs. A command whose simulation fails
+// removes nothing. (Two commands writing one directory at the same time is not covered here.)
+#include <filesystem>
+#include <optional>
+#include <set>
+#include <string>
+
+namespace afsim {
+
+enum class OutputCommand { run, study, compare, sweep };
+
+/// "run", "study", "compare", "sweep" (the command's name as typed).
+const char* to_string(OutputCommand c);
+
+/// The command whose outputs `dir` holds, by the file only that command writes (beats.csv,
+/// table1.csv or a hr_<rate>/ directory, compare.csv or af/ and nsr/, manifest.json);
+/// nullopt if none (a missing or empty directory, or only the user's files).
+std::optional<OutputCommand> outputs_in(const std::filesystem::path& dir);
+
+/// Throws OutputError ("DIR holds the outputs of `afsim study` (table1.csv): ...") when `dir`
+/// holds the outputs of a command other than `command` and `force` is false.
+void claim_output_directory(const std::filesystem::path& dir, OutputCommand command, bool force);
+
+/// Before `command` commits `written` (entry names directly under dir: "beats.csv",
+/// "hr_75", ...; never "figures", which is drawn anew): removes every entry that an afsim command
+/// owns and that is not in `written` (only `command`'s own, unless the directory was claimed with
+/// force). Inside compare's af/ and nsr/, the hr_<rate>/ directories not written are removed as
+/// well (`written_rates`: the names of the heart-rate directories written there). Throws
+/// OutputError naming an entry that cannot be removed.
+void remove_stale_outputs(const std::filesystem::path& dir, OutputCommand command, bool force,
+                          const std::set<std::string>& written,
+                          const std::set<std::string>& written_rates = {});
+
+}  // namespace afsim
