@@ -1,6 +1,8 @@
 // afsim: command-line front end over the afsim library.
 #include <csignal>
 #include <iostream>
+#include <string>
+#include <string_view>
 #include <vector>
 
 #include "afsim/version.hpp"
@@ -8,6 +10,20 @@
 
 namespace {
 extern "C" void on_signal(int) { afsim::app::cancel_flag().store(true); }
+
+/// CLI11's message, except for an option given more than once: "--hr: At Most 1 required but
+/// received 2" becomes "--hr: given 2 times; give it once" (with the list form of --hr).
+std::string plain_message(const CLI::ParseError& e) {
+  std::string m = e.what();
+  constexpr std::string_view kTooMany = "At Most 1 required but received ";
+  const auto at = m.find(kTooMany);
+  if (dynamic_cast<const CLI::ArgumentMismatch*>(&e) == nullptr || at == std::string::npos)
+    return m;
+  const std::string times = m.substr(at + kTooMany.size());
+  std::string out = m.substr(0, at) + "given " + times + " times; give it once";
+  if (m.starts_with("--hr:")) out += " (afsim study and compare take a list: --hr 50,70)";
+  return out;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -38,7 +54,7 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);
-    std::cerr << "afsim: error: " << e.what() << " (see afsim --help)\n";
+    std::cerr << "afsim: error: " << plain_message(e) << " (see afsim --help)\n";
     return afsim::app::kInputError;
   }
   for (const auto& command : commands)

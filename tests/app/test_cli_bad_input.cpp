@@ -127,6 +127,45 @@ std::vector<std::string> short_run(std::vector<std::string> extra) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// Messages that say what was meant (issue "What a new user trips over", items 6, 7, 9)
+
+TEST_F(CliBadInput, UnquotedStringSaysStringsNeedQuotes) {
+  expect_input_error(short_run({"--set", "rhythm.af_law=exponential_share"}),
+                     {"a string value needs quotes: --set 'rhythm.af_law=\"exponential_share\"'"});
+  const fs::path cfg = based_config("bare.toml", "[rhythm]\nkind = af   # AF\n");
+  expect_input_error({"run", "--config", cfg.string()},
+                     {cfg.string() + ":3: a string value needs quotes: kind = \"af\""});
+}
+
+TEST_F(CliBadInput, OptionValuesAreCheckedInPlainWords) {
+  expect_input_error(short_run({"--seed", "-1"}),
+                     {"--seed: must be a whole number from 0 to 9223372036854775807, got -1"});
+  expect_input_error({"run", "--beats", "1e3"},
+                     {"--beats: must be a whole number from 1 to 100000000, got '1e3'"});
+  expect_input_error(short_run({"--hr", "abc"}),
+                     {"--hr: must be a number from 20 to 250 bpm, got 'abc'"});
+  expect_input_error(short_run({"--hr", "75", "--hr", "80"}),
+                     {"--hr: given 2 times; give it once (afsim study and compare take a list: "
+                      "--hr 50,70)"});
+  expect_input_error({"study", "--hr", "50,x", "--no-figures"},
+                     {"--hr: must be a number from 20 to 250 bpm, got 'x'"});
+}
+
+TEST_F(CliBadInput, HintsNameTheKeyThatWasMeant) {
+  // A key in the wrong section: the key of that name elsewhere, not the nearest spelling.
+  const fs::path cfg = based_config("misplaced.toml", "[heart.lv]\nhr_bpm = 80.0\n");
+  expect_input_error({"run", "--config", cfg.string()},
+                     {"unknown key 'heart.lv.hr_bpm' (did you mean 'rhythm.hr_bpm'?)"});
+  expect_input_error(short_run({"--set", "valves.model=\"ideal\""}),
+                     {"set simulation.closure = \"auto\""});
+  const fs::path base = root_ / "base.toml";
+  write_text(base, "base = \"anselmino-af\"\n");
+  expect_input_error({"run", "--config", base.string()},
+                     {base.string() + ":1: unknown preset 'anselmino-af' as base (did you mean "
+                                      "'anselmino2015-af'?"});
+}
+
+// ---------------------------------------------------------------------------------------------
 // Config-file keys and values
 
 TEST_F(CliBadInput, UnknownConfigKeySuggestsClosestValidKey) {

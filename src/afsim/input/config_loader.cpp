@@ -3,6 +3,7 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -90,6 +91,37 @@ void flatten(const toml::table& t, const std::string& prefix, const std::string&
   }
 }
 
+bool is_string_key(const std::string& dotted_key);
+
+/// "a string value needs quotes: kind = \"af\"" when `line` is `key = word` with a bare word
+/// and the key takes a string (a choice or a path; TOML strings are quoted); empty otherwise.
+/// `section`: the [table] the line is in ("" for --set, whose key is dotted).
+std::string unquoted_string_hint(std::string_view line, const std::string& section,
+                                 bool set_option) {
+  const auto eq = line.find('=');
+  if (eq == std::string_view::npos) return {};
+  const auto trim = [](std::string_view s) {
+    const auto b = s.find_first_not_of(" \t");
+    if (b == std::string_view::npos) return std::string_view{};
+    const auto e = s.find_last_not_of(" \t\r");
+    return s.substr(b, e - b + 1);
+  };
+  const std::string_view key = trim(line.substr(0, eq));
+  std::string_view value = trim(line.substr(eq + 1));
+  if (const auto hash = value.find('#'); hash != std::string_view::npos)
+    value = trim(value.substr(0, hash));
+  if (key.empty() || value.empty()) return {};
+  if (!is_string_key(section.empty() ? std::string(key) : section + "." + std::string(key)))
+    return {};
+  for (const char c : value)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.'))
+      return {};
+  const std::string fixed =
+      std::string(key) + (set_option ? "=" : " = ") + "\"" + std::string(value) + "\"";
+  return set_option ? "a string value needs quotes: --set '" + fixed + "'"
+                    : "a string value needs quotes: " + fixed;
+}
+
 FlatConfig parse_toml(std::string_view text, const std::string& source,
                       const std::filesystem::path& directory = {}) {
   try {
@@ -100,8 +132,30 @@ FlatConfig parse_toml(std::string_view text, const std::string& source,
   } catch (const toml::parse_error& e) {
     std::ostringstream os;
     os << source;
-    if (e.source().begin.line > 0) os << ':' << e.source().begin.line;
-    os << ": TOML syntax error: " << e.description();
+    const auto line_no = e.source().begin.line;
+    if (line_no > 0) os << ':' << line_no;
+    std::string hint;
+    if (e.description().find("could not determine value type") != std::string_view::npos &&
+        line_no > 0) {
+      // The line, and the [section] above it (a config file's tables are not nested deeper
+      // than a header line names).
+      std::string_view rest = text;
+      std::string section;
+      for (std::size_t i = 1; i < line_no && !rest.empty(); ++i) {
+        const auto nl = rest.find('\n');
+        const std::string_view l = rest.substr(0, nl);
+        if (const auto b = l.find_first_not_of(" \t");
+            b != std::string_view::npos && l[b] == '[' && l.find(']') != std::string_view::npos)
+          section = std::string(l.substr(b + 1, l.find(']') - b - 1));
+        rest = nl == std::string_view::npos ? std::string_view{} : rest.substr(nl + 1);
+      }
+      hint = unquoted_string_hint(rest.substr(0, rest.find('\n')), section,
+                                  source.starts_with("--set "));
+    }
+    if (hint.empty())
+      os << ": TOML syntax error: " << e.description();
+    else
+      os << ": " << hint;
     throw ConfigError(os.str());
   }
 }
@@ -130,13 +184,32 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
   return prev[b.size()];
 }
 
+std::string_view leaf_of(std::string_view key) {
+  const auto dot = key.rfind('.');
+  return dot == std::string_view::npos ? key : key.substr(dot + 1);
+}
+
+/// The key a misspelt or misplaced `key` most likely meant: a key with the same last name in
+/// another section first (hr_bpm under [heart.lv] is rhythm.hr_bpm), else the nearest by edit
+/// distance.
 std::string closest_key(const std::string& key) {
   std::string best;
   std::size_t best_d = std::string::npos;
+  bool best_same_leaf = false;
   for (const auto& k : parameter_keys()) {
+    const bool same_leaf = leaf_of(k) == leaf_of(key);
     const std::size_t d = edit_distance(key, k);
-    if (d < best_d) best_d = d, best = k;
+    if ((same_leaf && !best_same_leaf) || (same_leaf == best_same_leaf && d < best_d))
+      best_d = d, best = k, best_same_leaf = same_leaf;
   }
+  return best;
+}
+
+std::string closest_preset(std::string_view name) {
+  std::string best;
+  std::size_t best_d = std::string::npos;
+  for (const auto& [n, text] : embedded::presets())
+    if (const std::size_t d = edit_distance(name, n); d < best_d) best_d = d, best = n;
   return best;
 }
 
@@ -338,6 +411,31 @@ struct RangeFinder {
   void choice(std::string_view, std::string_view, const E&, const T&) {}
   void text(std::string_view, std::string_view, const std::string&, TextKind) {}
 };
+
+/// Whether a key of the schema takes a string (a choice or a text key).
+struct StringKeyFinder {
+  std::string key;
+  bool found = false;
+  void number(std::string_view, std::string_view, const double&, std::string_view, const Range&) {}
+  void integer(std::string_view, std::string_view, const std::int64_t&, std::string_view,
+               const Range&) {}
+  void seed(std::string_view, std::string_view, const std::uint64_t&) {}
+  void flag(std::string_view, std::string_view, const bool&) {}
+  template <class E, class T>
+  void choice(std::string_view s, std::string_view n, const E&, const T&) {
+    found = found || dotted(s, n) == key;
+  }
+  void text(std::string_view s, std::string_view n, const std::string&, TextKind) {
+    found = found || dotted(s, n) == key;
+  }
+};
+
+bool is_string_key(const std::string& dotted_key) {
+  StringKeyFinder finder{dotted_key};
+  const Parameters p;
+  visit_parameters(p, finder);
+  return finder.found || dotted_key == "base" || dotted_key == "name";
+}
 
 Range schema_range(const std::string& key) {
   RangeFinder finder{key, {}};
@@ -547,7 +645,17 @@ Parameters load_layers(const ConfigRequest& req, std::optional<std::string_view>
   if (!file_text && !base) base = "anselmino2015-af";
 
   FlatConfig cfg;
-  if (base) cfg = resolve_preset(*base);
+  if (base) {
+    try {
+      cfg = resolve_preset(*base);
+    } catch (const ConfigError& e) {
+      // A base named by the config file: its file and line, and the preset meant.
+      const auto it = file_layer.find("base");
+      if (it == file_layer.end() || preset_text(*base)) throw;
+      throw ConfigError(it->second.origin + ": unknown preset '" + *base + "' as base (did you " +
+                        "mean '" + closest_preset(*base) + "'? available: " + join_presets() + ")");
+    }
+  }
   for (auto& [k, v] : file_layer) {
     cfg[k] = v;
     cfg[k].layer = 1;
@@ -643,7 +751,9 @@ void validate_parameters(const Parameters& p) {
   // Only the dynamic law has a leaflet (model/valve.hpp); every other law closes by its flow.
   if (p.valves.model != ValveModel::dynamic && p.simulation.closure == ClosureDefinition::angle)
     throw ConfigError("simulation.closure = \"angle\" needs valves.model = \"dynamic\" (" +
-                      std::string(to_string(p.valves.model)) + " valves have no leaflet angle)");
+                      std::string(to_string(p.valves.model)) +
+                      " valves have no leaflet angle): set simulation.closure = \"auto\" (or " +
+                      "\"flow\") with them, e.g. --set 'simulation.closure=\"auto\"'");
   const double mean_rr = 60.0 / p.rhythm.hr_bpm;
   if (p.rhythm.kind == RhythmKind::recorded) {
     if (p.rhythm.rr_file.empty())
