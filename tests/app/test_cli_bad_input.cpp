@@ -774,6 +774,8 @@ TEST_F(CliBadInput, StepLimitHoldsPerBeatInAStudyWithTraces) {
   const std::string line = single_line(r.err, "step limit in a study");
   EXPECT_NE(line.find("heart rate 50 bpm"), std::string::npos) << line;
   EXPECT_NE(line.find("solver.max_steps_per_beat = 100"), std::string::npos) << line;
+  // The count is the beat's, not that of the last of its calls (which shared the budget).
+  EXPECT_NE(line.find(": 100 steps since the beat's onset at t = 0 s"), std::string::npos) << line;
   EXPECT_FALSE(fs::exists(out)) << "left " << describe(listing(out));
 }
 

@@ -174,7 +174,9 @@ TEST(OneStepMethods, SolverFailureReportsBeatTimeAndState) {
   } catch (const SolverError& e) {
     const std::string what = e.what();
     EXPECT_NE(what.find("more than solver.max_steps_per_beat = 100"), std::string::npos) << what;
-    EXPECT_NE(what.find("at beat 0, t = "), std::string::npos) << what;
+    EXPECT_NE(what.find("at simulated beat 1 (transient beats included), t = "), std::string::npos)
+        << what;
+    EXPECT_NE(what.find("100 steps since the beat's onset at t = 0 s"), std::string::npos) << what;
     EXPECT_NE(what.find("Rodas4"), std::string::npos) << what;
     EXPECT_NE(what.find("state: V_la_ml="), std::string::npos) << what;
     EXPECT_NE(what.find("omega_po_radps="), std::string::npos) << what;

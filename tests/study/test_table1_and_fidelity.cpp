@@ -127,6 +127,27 @@ TEST(Fidelity, CountsMeansSdsTrendsAndBoldOnAHandMadeTable) {
             "3/4 means within 5 %, 3/4 SDs within 25 %, 1/2 trends agree, 2/2 bold classes agree");
 }
 
+// A study at rates the paper lacks says what was compared instead of "0/0 means".
+TEST(Fidelity, SummarySaysWhichRatesWereCompared) {
+  const Table1 paper = hand_table();  // 50 and 130 bpm
+  Table1 ours;
+  ours.heart_rates_bpm = {75};
+  ours.rows = {{"A", "ml", {100}, {10}, 0}, {"B", "mmHg", {10}, {1}, 0}};
+  EXPECT_EQ(compare_with_reference(ours, paper).summary_line(),
+            "nothing to compare: the paper has 50 and 130 bpm only, not 75 bpm");
+  ours.heart_rates_bpm = {60, 130};
+  ours.rows = {{"A", "ml", {90, 50}, {9, 5}, 0}, {"B", "mmHg", {10, 10.2}, {1, 1}, 0}};
+  EXPECT_EQ(compare_with_reference(ours, paper).summary_line(),
+            "at 130 bpm (the paper has no 60 bpm): 2/2 means within 5 %, 2/2 SDs within 25 %; "
+            "trends and bold classes need 50 and 130 bpm");
+  ours.heart_rates_bpm = {50, 90, 130};
+  ours.rows = {{"A", "ml", {100, 70, 50}, {10, 7, 5}, -50},
+               {"B", "mmHg", {10, 10, 10.2}, {1, 1, 1}, 2}};
+  EXPECT_EQ(compare_with_reference(ours, paper).summary_line(),
+            "at 50 and 130 bpm (the paper has no 90 bpm): 4/4 means within 5 %, 4/4 SDs within "
+            "25 %, 2/2 trends agree, 2/2 bold classes agree");
+}
+
 TEST(Fidelity, ReferenceAgainstItselfIsPerfect) {
   const FidelityReport r = compare_with_reference(reference_table1(), reference_table1());
   EXPECT_EQ(r.means_ok, 145);

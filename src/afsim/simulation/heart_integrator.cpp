@@ -78,7 +78,9 @@ HeartIntegrator::~HeartIntegrator() = default;
 void HeartIntegrator::fail(const std::string& what, const std::string& detail) const {
   std::ostringstream os;
   os.precision(6);
-  os << what << " at beat " << beat_index_ << ", t = " << t_ << " s";
+  // beat_index_ counts from 0 over every simulated beat; messages count from 1.
+  os << what << " at simulated beat " << beat_index_ + 1 << " (transient beats included), t = "
+     << t_ << " s";
   if (!detail.empty()) os << " (" << detail << ")";
   os << "; state:";
   const auto& names = state_names();
@@ -159,10 +161,15 @@ void HeartIntegrator::run_beat(const Beat& beat, std::vector<BeatMeasurements>& 
     t_ = stepper_->t();
     std::copy(stepper_->y(), stepper_->y() + kStateCount, y_.begin());
     if (result == AdvanceResult::step_limit) {
-      std::ostringstream os;
+      // The stepper's own detail counts the steps of its last call only (the beat's calls share
+      // the budget), so the message gives the beat's count and where the beat was to end.
+      std::ostringstream os, detail;
       os << "more than solver.max_steps_per_beat = " << params_.solver.max_steps_per_beat
          << " solver steps in one beat";
-      fail(os.str(), stepper_->failure_detail());
+      detail << method_name() << ": " << stepper_->statistics().steps - steps_at_onset
+             << " steps since the beat's onset at t = " << beat.onset_s
+             << " s, which was to end at t = " << t_end << " s";
+      fail(os.str(), detail.str());
     }
     if (result == AdvanceResult::failure) fail("solver failed", stepper_->failure_detail());
     if (result == AdvanceResult::root) {

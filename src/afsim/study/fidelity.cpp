@@ -37,6 +37,25 @@ std::string hr_label(double hr) {
 
 std::string FidelityReport::summary_line() const {
   std::ostringstream os;
+  const auto rates = [](const std::vector<double>& hrs) {
+    std::ostringstream r;
+    for (std::size_t i = 0; i < hrs.size(); ++i)
+      r << (i == 0 ? "" : i + 1 == hrs.size() ? " and " : ", ") << hrs[i];
+    r << " bpm";
+    return r.str();
+  };
+  if (compared_hr_bpm.empty())
+    return "nothing to compare: the paper has " + rates(paper_hr_bpm) + " only, not " +
+           rates(uncompared_hr_bpm);
+  if (!uncompared_hr_bpm.empty())
+    os << "at " << rates(compared_hr_bpm) << " (the paper has no " << rates(uncompared_hr_bpm)
+       << "): ";
+  if (trends_total == 0) {
+    os << means_ok << "/" << means_total << " means within " << targets.mean_pct << " %, "
+       << sds_ok << "/" << sds_total << " SDs within " << targets.sd_pct
+       << " %; trends and bold classes need " << rates({paper_hr_bpm.front(), paper_hr_bpm.back()});
+    return os.str();
+  }
   os << means_ok << "/" << means_total << " means within " << targets.mean_pct << " %, " << sds_ok
      << "/" << sds_total << " SDs within " << targets.sd_pct << " %, " << trends_ok << "/"
      << trends_total << " trends agree, " << bold_ok << "/" << bold_total << " bold classes agree";
@@ -53,6 +72,10 @@ FidelityReport compare_with_reference(const Table1& ours, const Table1& paper,
     const int o = ours.column_of(paper.heart_rates_bpm[c]);
     if (o >= 0) cols.emplace_back(static_cast<int>(c), o);
   }
+  rep.paper_hr_bpm = paper.heart_rates_bpm;
+  for (const auto& [pc, oc] : cols) rep.compared_hr_bpm.push_back(paper.heart_rates_bpm[pc]);
+  for (const double hr : ours.heart_rates_bpm)
+    if (paper.column_of(hr) < 0) rep.uncompared_hr_bpm.push_back(hr);
   const bool trend_possible = !paper.heart_rates_bpm.empty() &&
                               ours.column_of(paper.heart_rates_bpm.front()) >= 0 &&
                               ours.column_of(paper.heart_rates_bpm.back()) >= 0;
