@@ -9,6 +9,7 @@
 #include "afsim/input/config_loader.hpp"
 #include "afsim/output/atomic_file.hpp"
 #include "afsim/simulation/run.hpp"
+#include "afsim/solver/validated_tolerances.hpp"
 #include "commands.hpp"
 
 namespace afsim::app {
@@ -24,6 +25,12 @@ inline void require_gnuplot_before_simulating(const std::string& alternative) {
   } catch (const std::runtime_error& e) {
     throw ConfigError(std::string(e.what()) + ", or " + alternative);
   }
+}
+
+/// A warning on stderr (not an error: the run goes on) when the integration method runs looser
+/// than its validated tolerances (solver/validated_tolerances.hpp).
+inline void warn_if_tolerance_unvalidated(const Parameters& p) {
+  if (const auto w = tolerance_warning(p.solver)) std::cerr << "afsim: warning: " << *w << '\n';
 }
 
 /// Runs `body` (which returns an exit code) and turns an exception into its message and code.

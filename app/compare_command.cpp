@@ -83,6 +83,7 @@ struct CompareCommand {
                         " is not one of the heart rates of --hr");
     ComparisonRequest req;
     req.base = model.resolve();
+    warn_if_tolerance_unvalidated(req.base);
     // A recorded series is played back as the AF run beside sinus rhythm at its mean rate.
     if (req.base.rhythm.kind == RhythmKind::recorded)
       hrs = {req.base.rhythm.hr_bpm};

@@ -67,7 +67,9 @@ void ModelOptions::add_to(CLI::App* cmd, bool with_hr, bool with_rhythm, bool wi
   if (rhythm_opt) rr->excludes(rhythm_opt);
   if (hr_opt) rr->excludes(hr_opt);
   rr_file_option = rr;
-  cmd->add_option("--rr-column", shortcuts.rr_column, "CSV column of the RR intervals in --rr-file")
+  cmd->add_option("--rr-column", shortcuts.rr_column,
+                  "Column of the RR intervals in --rr-file: a CSV column name, or the number of a "
+                  "whitespace-separated column (2 for ann2rr -V -v)")
       ->needs(rr);
   cmd->add_option("--rr-unit", shortcuts.rr_unit, "Unit of the values in --rr-file (default: s)")
       ->check(CLI::IsMember(choice_names(kRrUnits)))

@@ -60,6 +60,7 @@ struct RunCommand {
 
   int execute() {
     const Parameters p = model.resolve();
+    warn_if_tolerance_unvalidated(p);
     // The PV loops need traced beats: --figures traces the first kFigureTraceBeats unless
     // --trace-beats says how many.
     if (figures && trace_beats && *trace_beats == 0)

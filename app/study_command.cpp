@@ -61,6 +61,7 @@ struct StudyCommand {
     if (!model.shortcuts.rhythm && !model.config && !model.shortcuts.rr_file)
       model.shortcuts.rhythm = "af";
     const Parameters base = model.resolve();
+    warn_if_tolerance_unvalidated(base);
     if (!no_figures && trace_beats == 0)
       throw ConfigError("--trace-beats 0 leaves figures 2b and 3b without data: add --no-figures");
     if (!no_figures) require_gnuplot_before_simulating("add --no-figures");

@@ -445,4 +445,24 @@ TEST_F(CliOutputs, StudyAtOtherRatesRemovesTheEarlierRates) {
   EXPECT_TRUE(fs::is_directory(out / "hr_90"));
 }
 
+// A method run looser than its validated tolerances is said so (solver/validated_tolerances.hpp).
+TEST_F(CliOutputs, MethodOutsideItsValidatedToleranceIsAWarning) {
+  run_ok("dopri5", "7", {"--quiet", "--set", "solver.method=\"dopri5\""});
+  EXPECT_NE(last_.err.find("afsim: warning: solver.method = \"dopri5\" runs at rtol 0.0001, atol "
+                           "0.0001, looser than its validated rtol 1e-06, atol 1e-06"),
+            std::string::npos)
+      << last_.err;
+  run_ok("cvodes", "7", {"--quiet", "--set", "solver.method=\"cvodes\""});
+  EXPECT_NE(last_.err.find("add --set solver.rtol=1e-05 --set solver.atol=3e-06"),
+            std::string::npos)
+      << last_.err;
+  for (const std::vector<std::string>& ok :
+       {std::vector<std::string>{"--quiet"},
+        std::vector<std::string>{"--quiet", "--set", "solver.method=\"cvodes\"", "--set",
+                                 "solver.rtol=1e-5", "--set", "solver.atol=3e-6"}}) {
+    run_ok("validated", "7", ok);
+    EXPECT_EQ(last_.err.find("warning: solver.method"), std::string::npos) << last_.err;
+  }
+}
+
 }  // namespace

@@ -134,7 +134,25 @@ TEST(RrFile, NotAFiniteNumber) {
 TEST(RrFile, ThreeOrMoreFields) {
   EXPECT_EQ(error_of("1.0 0.8 N\n"),
             "rr.txt:1: 3 fields; expected one RR interval a line, or two (ann2rr -V: start time, "
-            "RR interval)");
+            "RR interval); for more, give the number of the intervals' column (--rr-column 2, "
+            "rhythm.rr_column = \"2\", for ann2rr -V -v: start time, RR interval, end time)");
+}
+
+// ann2rr -V -v prints the start time, the interval and the end time: --rr-column 2.
+TEST(RrFile, WhitespaceColumnByNumber) {
+  const std::string ann2rr_v =
+      "# ann2rr -V s -v s\n12.344\t0.812\t13.156\n13.156\t0.790\t13.946\n"
+      "\n13.946  1.024  14.970  # last\n";
+  EXPECT_EQ(parse(ann2rr_v, csv("2")), (std::vector<double>{0.812, 0.790, 1.024}));
+  EXPECT_EQ(parse("812 N\n790 A\n", csv("1", RrUnit::ms)), (std::vector<double>{0.812, 0.790}));
+  EXPECT_EQ(error_of("1 0.8 2\n2 0.9\n", csv("2")),
+            "rr.txt:2: 2 fields, but line 1 has 3: every line must have the same layout");
+  EXPECT_EQ(error_of("1 0.8\n", csv("3")),
+            "rr.txt:1: 2 fields, but the intervals are column 3 (--rr-column, rhythm.rr_column)");
+  EXPECT_EQ(error_of("1 800 2\n", csv("2")).substr(0, 47),
+            "rr.txt:1: column 2: RR interval 800 s is implau");
+  EXPECT_EQ(error_of("0.8\n", csv("0")),
+            "rr.txt: column 0: columns are numbered from 1 (--rr-column, rhythm.rr_column)");
 }
 
 TEST(RrFile, CommasInPlainTextAskForTheColumn) {

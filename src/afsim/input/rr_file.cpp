@@ -54,10 +54,27 @@ const char* unit_name(RrUnit unit) { return unit == RrUnit::ms ? "ms" : "s"; }
 
 class Parser {
  public:
-  Parser(std::string_view source, const RrFileFormat& format) : source_(source), format_(format) {}
+  Parser(std::string_view source, const RrFileFormat& format)
+      : source_(source), format_(format), column_number_(column_number(format.column)) {}
+
+  /// A column given as a number ("2"): the N-th whitespace-separated field, from 1; 0 for a
+  /// CSV column name (or none).
+  static std::size_t column_number(std::string_view column) {
+    std::size_t n = 0;
+    if (column.empty() || column.size() > 6) return 0;
+    for (const char c : column) {
+      if (c < '0' || c > '9') return 0;
+      n = 10 * n + static_cast<std::size_t>(c - '0');
+    }
+    return n;
+  }
 
   std::vector<double> parse(std::string_view text) {
     if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
+    if (column_number_ == 0 && !format_.column.empty() &&
+        format_.column.find_first_not_of("0123456789") == std::string::npos)
+      fail_file("column " + format_.column +
+                ": columns are numbered from 1 (--rr-column, rhythm.rr_column)");
     std::size_t line_no = 0;
     while (!text.empty()) {
       const std::size_t nl = text.find('\n');
@@ -68,6 +85,8 @@ class Parser {
       line_ = line_no;
       if (format_.column.empty())
         plain_line(line);
+      else if (column_number_ > 0)
+        numbered_column_line(line);
       else
         csv_line(line);
     }
@@ -149,7 +168,8 @@ class Parser {
     if (n > 2)
       fail(std::to_string(n) +
            " fields; expected one RR interval a line, or two (ann2rr -V: start time, RR "
-           "interval)");
+           "interval); for more, give the number of the intervals' column (--rr-column 2, "
+           "rhythm.rr_column = \"2\", for ann2rr -V -v: start time, RR interval, end time)");
     if (fields_per_line_ == 0) {
       fields_per_line_ = n;
       first_data_line_ = line_;
@@ -170,6 +190,34 @@ class Parser {
       previous_start_text_ = shown(fields[0]);
     }
     add_interval(fields[n - 1], "");
+  }
+
+  /// A line of whitespace-separated fields, the intervals in field column_number_ (from 1):
+  /// every line has the same number of fields (at least column_number_).
+  void numbered_column_line(std::string_view line) {
+    if (const std::size_t hash = line.find('#'); hash != std::string_view::npos)
+      line = line.substr(0, hash);
+    std::string_view field;
+    std::size_t n = 0;
+    for (std::string_view rest = trim(line); !rest.empty(); rest = trim(rest)) {
+      std::size_t end = 0;
+      while (end < rest.size() && !is_blank(rest[end])) ++end;
+      if (++n == column_number_) field = rest.substr(0, end);
+      rest.remove_prefix(end);
+    }
+    if (n == 0) return;
+    if (fields_per_line_ == 0) {
+      fields_per_line_ = n;
+      first_data_line_ = line_;
+    } else if (n != fields_per_line_) {
+      fail(std::to_string(n) + (n == 1 ? " field" : " fields") + ", but line " +
+           std::to_string(first_data_line_) + " has " + std::to_string(fields_per_line_) +
+           ": every line must have the same layout");
+    }
+    if (n < column_number_)
+      fail(std::to_string(n) + (n == 1 ? " field" : " fields") + ", but the intervals are column " +
+           std::to_string(column_number_) + " (--rr-column, rhythm.rr_column)");
+    add_interval(field, "column " + std::to_string(column_number_) + ": ");
   }
 
   /// Splits a CSV line into trimmed fields (quotes removed); drops a trailing # comment.
@@ -258,6 +306,8 @@ class Parser {
   std::string previous_start_text_;
   // CSV
   std::size_t header_line_ = 0, header_size_ = 0, column_ = kNoColumn;
+  // numbered column
+  std::size_t column_number_ = 0;
 };
 
 }  // namespace

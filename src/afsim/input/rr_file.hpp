@@ -12,7 +12,10 @@
 //     ("12.344<TAB>0.812": -V puts the time of the interval's beginning before the interval).
 //     All lines have the same number of fields; the start times must increase. Their unit is
 //     not checked (they are only read to recognise the layout).
-//   CSV (format.column = NAME): the first line is a header of comma-separated column names
+//   numbered column (format.column = a number N >= 1, "2"): every line holds the same number of
+//     fields separated by spaces or tabs, no header; the intervals are field N (from 1), e.g.
+//     column 2 of `ann2rr -V -v` (start time, interval, end time).
+//   CSV (format.column = NAME, not a number): the first line is a header of comma-separated column names
 //     (RFC 4180: a field may be double-quoted, "" is a quote inside it); NAME must appear in it
 //     exactly once; every following line has as many fields, and the intervals are the NAME
 //     column.
@@ -53,7 +56,7 @@ inline constexpr double kMaxPlausibleRr_s = 3.0;
 inline constexpr std::size_t kMaxRrIntervals = 100'000'000;
 
 struct RrFileFormat {
-  std::string column;  ///< CSV column of the intervals; empty: plain text
+  std::string column;  ///< CSV column name, or the number of a whitespace column; empty: plain
   RrUnit unit = RrUnit::s;
 };
 

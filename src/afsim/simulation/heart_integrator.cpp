@@ -79,8 +79,8 @@ void HeartIntegrator::fail(const std::string& what, const std::string& detail) c
   std::ostringstream os;
   os.precision(6);
   // beat_index_ counts from 0 over every simulated beat; messages count from 1.
-  os << what << " at simulated beat " << beat_index_ + 1 << " (transient beats included), t = "
-     << t_ << " s";
+  os << what << " at simulated beat " << beat_index_ + 1
+     << " (transient beats included), t = " << t_ << " s";
   if (!detail.empty()) os << " (" << detail << ")";
   os << "; state:";
   const auto& names = state_names();

@@ -1,0 +1,52 @@
+#pragma once
+// The loosest tolerances at which each integration method was validated: every mean index of
+// a run within 0.1 % of the tight CVODES reference (rtol 1e-7, atol 3e-8) at 50, 75 and 130 bpm
+// (docs/model-choices.md "Integration method", BENCHMARKS.md "Session 3: one-step methods";
+// the frozen references of tests/regression hold each method to it). A method may run looser,
+// but then its numbers are not vouched for: the commands say so (tolerance_warning).
+#include <optional>
+#include <sstream>
+#include <string>
+
+#include "afsim/model/parameter_choices.hpp"
+#include "afsim/model/parameters.hpp"
+
+namespace afsim {
+
+struct ValidatedTolerance {
+  double rtol;
+  double atol;
+};
+
+/// Measured: rodas4 passes at 1e-4 (0.04-0.06 %), rodas5p from rtol 2e-5 / atol 1e-5, dopri5 at
+/// 1e-6 (1.5 % off in SV at 1e-4: stability-limited in ejection), CVODES at rtol 1e-5 / atol
+/// 3e-6 (0.015-0.024 %).
+inline ValidatedTolerance validated_tolerance(SolverMethod m) {
+  switch (m) {
+    case SolverMethod::rodas4:
+      return {1e-4, 1e-4};
+    case SolverMethod::rodas5p:
+      return {2e-5, 1e-5};
+    case SolverMethod::dopri5:
+      return {1e-6, 1e-6};
+    case SolverMethod::cvodes:
+      return {1e-5, 3e-6};
+  }
+  return {0, 0};
+}
+
+/// A one-line warning when solver.rtol or solver.atol is looser than the method's validated
+/// setting, with the options that set it; nullopt otherwise.
+inline std::optional<std::string> tolerance_warning(const SolverParameters& s) {
+  const ValidatedTolerance v = validated_tolerance(s.method);
+  if (s.rtol <= v.rtol && s.atol <= v.atol) return std::nullopt;
+  std::ostringstream os;
+  os << "solver.method = \"" << to_string(s.method) << "\" runs at rtol " << s.rtol << ", atol "
+     << s.atol << ", looser than its validated rtol " << v.rtol << ", atol " << v.atol
+     << " (every mean index within 0.1 % of the reference; docs/model-choices.md, \"Integration "
+        "method\"): add --set solver.rtol="
+     << v.rtol << " --set solver.atol=" << v.atol;
+  return os.str();
+}
+
+}  // namespace afsim
