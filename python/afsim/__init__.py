@@ -58,49 +58,119 @@ __all__ = [
 DEFAULT_HEART_RATES = (50.0, 70.0, 90.0, 110.0, 130.0)
 
 
-def _toml_value(value: Any) -> str:
-    """A Python value as the right-hand side of a --set override (one-line TOML)."""
+def _set_value(key: str, value: Any) -> bool | int | float | str:
+    """A dict value of ``set`` as the typed value of an override (bool, int, float or str)."""
     if isinstance(value, (bool, np.bool_)):
-        return "true" if bool(value) else "false"
+        return bool(value)
     if isinstance(value, (int, np.integer)):
-        return str(int(value))
+        return int(value)
     if isinstance(value, (float, np.floating)):
-        v = float(value)
-        if math.isnan(v):
-            return "nan"
-        if math.isinf(v):
-            return "inf" if v > 0 else "-inf"
-        return repr(v)  # shortest round trip; always has '.', 'e', or is 'inf'/'nan'
+        return float(value)
     if isinstance(value, str):
-        return _afsim.toml_basic_string(value)
-    raise TypeError(f"set: cannot pass a {type(value).__name__} as a parameter value: {value!r}")
+        return value
+    raise TypeError(f"set['{key}']: cannot pass a {type(value).__name__} as a parameter value: "
+                    f"{value!r}")
 
 
-def _overrides(set: Mapping[str, Any] | Iterable[str] | None) -> list[str]:
-    """--set overrides: a dict {key: value} (values as Python values) or "key=value" strings."""
+def _overrides(set: Mapping[str, Any] | Iterable[str] | None) -> list[tuple]:
+    """The entries of ``set`` (--set), in order, as the extension takes them: (key, value, text,
+    origin). A dict gives typed values {key: value} named set['key'] in messages; a string or a
+    list of strings gives TOML text "key=value" named set[i] 'key=value'."""
     if set is None:
         return []
-    if isinstance(set, str):
-        return [set]
     if isinstance(set, Mapping):
-        return [f"{key}={_toml_value(value)}" for key, value in set.items()]
-    return [str(s) for s in set]
+        out = []
+        for key, value in set.items():
+            if not isinstance(key, str):
+                raise TypeError(f"set: keys must be strings (dotted configuration keys), got "
+                                f"{key!r}")
+            out.append((key, _set_value(key, value), "", f"set['{key}']"))
+        return out
+    if isinstance(set, str):
+        return [("", None, set, f"set {set!r}")]
+    out = []
+    for i, text in enumerate(set):
+        if not isinstance(text, str):
+            raise TypeError(f"set[{i}]: expected a 'key=value' string, got {text!r}")
+        out.append(("", None, text, f"set[{i}] {text!r}"))
+    return out
 
 
-def _optional_float(x: Any) -> float | None:
-    return None if x is None else float(x)
+def _string(x: Any, name: str) -> str | None:
+    if x is None or isinstance(x, str):
+        return x
+    raise ConfigError(f"{name}: must be a string, got {x!r}")
 
 
-def _optional_int(x: Any, name: str) -> int | None:
+def _number(x: Any, name: str) -> float | None:
     if x is None:
         return None
-    if isinstance(x, bool) or int(x) != x:
-        raise ConfigError(f"{name} must be an integer, got {x!r}")
-    return int(x)
+    if isinstance(x, (bool, np.bool_)) or not isinstance(x, (int, float, np.integer, np.floating)):
+        raise ConfigError(f"{name}: must be a number, got {x!r}")
+    return float(x)
 
 
-def _threads(threads: int | None) -> int:
-    return int(threads) if threads is not None else max(1, os.cpu_count() or 1)
+_INT64 = (-(2**63), 2**63 - 1)
+
+
+def _integer(x: Any, name: str) -> int | None:
+    if x is None:
+        return None
+    if isinstance(x, (int, np.integer)) and not isinstance(x, (bool, np.bool_)):
+        v = int(x)
+    elif isinstance(x, (float, np.floating)) and math.isfinite(x) and float(x).is_integer():
+        v = int(x)
+    else:
+        raise ConfigError(f"{name}: must be an integer, got {x!r}")
+    if not _INT64[0] <= v <= _INT64[1]:
+        raise ConfigError(f"{name}: {v} is out of range: must be a 64-bit integer")
+    return v
+
+
+def _seed(x: Any) -> int | None:
+    """``seed``: a negative one gets the config loader's range message (naming seed), as does
+    one above int64, which cannot cross to it."""
+    if isinstance(x, (int, np.integer)) and not isinstance(x, (bool, np.bool_)) and x > _INT64[1]:
+        raise ConfigError(f"seed: key 'simulation.seed' = {int(x)} is out of range: must be "
+                          "[0, 9.2e+18]")
+    return _integer(x, "seed")
+
+
+def _threads(threads: Any) -> int:
+    if threads is None:
+        return max(1, os.cpu_count() or 1)
+    v = _integer(threads, "threads")
+    if not 1 <= v <= 256:
+        raise ConfigError(f"threads: {v} is out of range: must be [1, 256]")
+    return v
+
+
+def _heart_rates(hr: Any) -> list[float]:
+    """``hr`` of study and compare: one rate or a one-dimensional sequence of rates [bpm]."""
+    if isinstance(hr, (str, bytes)):
+        raise ConfigError(f"hr: must be a number or a sequence of numbers [bpm], got {hr!r}")
+    a = np.asarray(hr, dtype=object)
+    if a.ndim == 0:
+        return [_number(hr, "hr")]
+    if a.ndim != 1:
+        raise ConfigError(f"hr: must be one heart rate or a one-dimensional sequence of them, "
+                          f"got an array of shape {a.shape}")
+    return [_number(h, f"hr[{i}]") for i, h in enumerate(a.tolist())]
+
+
+def _rr(rr: Any) -> list[float] | None:
+    """``rr`` of run: a one-dimensional sequence of RR intervals [s]."""
+    if rr is None:
+        return None
+    try:
+        a = np.asarray(rr, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise ConfigError("rr: must be a one-dimensional sequence of RR intervals [s] "
+                          f"(numbers), got {rr!r}") from None
+    if a.ndim != 1:
+        raise ConfigError("rr: must be a one-dimensional sequence of RR intervals [s], got "
+                          + (f"an array of shape {a.shape}" if a.ndim else f"{rr!r}"))
+    return a.tolist()
 
 
 @dataclass
@@ -221,20 +291,17 @@ def run(
     trace_beats: sample the first K collected beats into ``.trace`` (--trace-beats), every
     trace_dt s (--trace-dt). transient: beats simulated and discarded first (--transient).
     """
-    rr_list = None
-    if rr is not None:
-        rr_list = np.ascontiguousarray(rr, dtype=np.float64).ravel().tolist()
     d = _afsim.run(
-        preset,
+        _string(preset, "preset"),
         _overrides(set),
-        rhythm,
-        _optional_float(hr),
-        _optional_int(beats, "beats"),
-        _optional_int(transient, "transient"),
-        _optional_int(seed, "seed"),
-        rr_list,
-        _optional_int(trace_beats, "trace_beats") or 0,
-        float(trace_dt),
+        _string(rhythm, "rhythm"),
+        _number(hr, "hr"),
+        _integer(beats, "beats"),
+        _integer(transient, "transient"),
+        _seed(seed),
+        _rr(rr),
+        _integer(trace_beats, "trace_beats") or 0,
+        _number(trace_dt, "trace_dt"),
     )
     return RunResult(
         beats=_beats_frame(d["beat_columns"], d["beats"]),
@@ -245,7 +312,7 @@ def run(
 
 
 def study(
-    hr: Iterable[float] = DEFAULT_HEART_RATES,
+    hr: float | Iterable[float] = DEFAULT_HEART_RATES,
     beats: int | None = None,
     threads: int | None = None,
     preset: str | None = None,
@@ -260,20 +327,20 @@ def study(
     of the seed, so the numbers do not depend on threads or on the other heart rates.
     Returns a StudyResult (``.table`` as table1.csv, ``.tidy``, ``.runs``)."""
     d = _afsim.study(
-        preset,
+        _string(preset, "preset"),
         _overrides(set),
-        rhythm,
-        [float(h) for h in hr],
-        _optional_int(beats, "beats"),
-        _optional_int(transient, "transient"),
-        _optional_int(seed, "seed"),
+        _string(rhythm, "rhythm"),
+        _heart_rates(hr),
+        _integer(beats, "beats"),
+        _integer(transient, "transient"),
+        _seed(seed),
         _threads(threads),
     )
     return _study_result(d)
 
 
 def compare(
-    hr: Iterable[float] = DEFAULT_HEART_RATES,
+    hr: float | Iterable[float] = DEFAULT_HEART_RATES,
     beats: int | None = None,
     threads: int | None = None,
     preset: str | None = None,
@@ -286,12 +353,12 @@ def compare(
     nsr preset), everything else shared. Returns a ComparisonResult (``.table`` as compare.csv;
     ``.af``, ``.nsr`` as study())."""
     d = _afsim.compare(
-        preset,
+        _string(preset, "preset"),
         _overrides(set),
-        [float(h) for h in hr],
-        _optional_int(beats, "beats"),
-        _optional_int(transient, "transient"),
-        _optional_int(seed, "seed"),
+        _heart_rates(hr),
+        _integer(beats, "beats"),
+        _integer(transient, "transient"),
+        _seed(seed),
         _threads(threads),
     )
     return ComparisonResult(
@@ -304,13 +371,13 @@ def compare(
 
 def _model_args(preset, rhythm, hr, beats, seed, set, transient):
     return (
-        preset,
+        _string(preset, "preset"),
         _overrides(set),
-        rhythm,
-        _optional_float(hr),
-        _optional_int(beats, "beats"),
-        _optional_int(transient, "transient"),
-        _optional_int(seed, "seed"),
+        _string(rhythm, "rhythm"),
+        _number(hr, "hr"),
+        _integer(beats, "beats"),
+        _integer(transient, "transient"),
+        _seed(seed),
     )
 
 

@@ -21,25 +21,47 @@
 #include <utility>
 #include <vector>
 
+#include "afsim/input/config_loader.hpp"
 #include "afsim/model/parameters.hpp"
 
 namespace afsim::python {
 
 namespace py = pybind11;
 
+/// One entry of the keyword `set`: a typed value (key, value) from a dict, or TOML text
+/// "key=value" from a list (`key` empty), with what gave it for messages ("set['heart.lv.V0_ml']",
+/// "set[0] 'heart.lv.V0_ml=5'"), so that errors name the Python keyword, not --set.
+struct SetEntry {
+  std::string key;
+  ConfigOverride::Value value;
+  std::string text;
+  std::string origin;
+};
+
 /// The options that build a parameter set, as the CLI's (app/commands.cpp, ModelOptions):
-/// a preset, `--set` overrides, and the shortcuts --rhythm, --hr, --beats, --transient, --seed;
-/// `rr_s` plays back a recorded series of RR intervals given as data (in place of --rr-file).
+/// a preset, `set` overrides, and the keywords rhythm, hr, beats, transient, seed (the CLI's
+/// shortcuts, input/run_shortcuts.hpp, named by the keyword in messages); `rr_s` plays back a
+/// recorded series of RR intervals given as data (in place of --rr-file).
 struct ModelArgs {
   std::optional<std::string> preset;
-  std::vector<std::string> overrides;  ///< "key=value" TOML, in order, as --set
+  std::vector<SetEntry> overrides;  ///< in order, as --set
   std::optional<std::string> rhythm;
   std::optional<double> hr_bpm;
   std::optional<std::int64_t> beats;
   std::optional<std::int64_t> transient;
-  std::optional<std::uint64_t> seed;
+  std::optional<std::int64_t> seed;  ///< negative: the loader's range error
   std::optional<std::vector<double>> rr_s;
 };
+
+/// The `set` entries of the Python package's _overrides: a list of (key, value, text, origin)
+/// tuples with value a bool, int, float or str (None for text). An int outside int64 is a
+/// ConfigError naming the entry.
+std::vector<SetEntry> set_entries(const py::list& entries);
+
+/// "NAME: VALUE is out of range: must be RANGE", the wording of the config loader's range
+/// errors, for the checks the module makes itself (threads, trace_beats, trace_dt).
+[[noreturn]] void throw_out_of_range(const std::string& name, double value,
+                                     const std::string& range);
 
 /// The validated parameter set of `a`, through the config loader as the CLI builds it.
 /// Throws ConfigError (ValueError in Python) with the loader's messages.

@@ -73,9 +73,9 @@ struct RunData {
 };
 
 py::dict run(const ModelArgs& args, std::int64_t trace_beats, double trace_dt_s) {
-  if (trace_beats < 0) throw ConfigError("trace_beats must be >= 0");
+  if (trace_beats < 0) throw_out_of_range("trace_beats", static_cast<double>(trace_beats), ">= 0");
   if (!(trace_dt_s >= 1e-6 && trace_dt_s <= 0.1))
-    throw ConfigError("trace_dt must be in [1e-06, 0.1] s");
+    throw_out_of_range("trace_dt", trace_dt_s, "[1e-06, 0.1] s");
   RunData data;
   data.params = resolve_parameters(args);
   std::atomic<bool> cancel{false};
@@ -121,14 +121,19 @@ py::dict run(const ModelArgs& args, std::int64_t trace_beats, double trace_dt_s)
 void register_run(py::module_& m) {
   m.def(
       "run",
-      [](std::optional<std::string> preset, std::vector<std::string> overrides,
+      [](std::optional<std::string> preset, const py::list& overrides,
          std::optional<std::string> rhythm, std::optional<double> hr,
          std::optional<std::int64_t> beats, std::optional<std::int64_t> transient,
-         std::optional<std::uint64_t> seed, std::optional<std::vector<double>> rr,
+         std::optional<std::int64_t> seed, std::optional<std::vector<double>> rr,
          std::int64_t trace_beats, double trace_dt_s) {
-        ModelArgs a{
-            std::move(preset), std::move(overrides), std::move(rhythm), hr, beats, transient, seed,
-            std::move(rr)};
+        ModelArgs a{std::move(preset),
+                    set_entries(overrides),
+                    std::move(rhythm),
+                    hr,
+                    beats,
+                    transient,
+                    seed,
+                    std::move(rr)};
         return run(a, trace_beats, trace_dt_s);
       },
       py::arg("preset"), py::arg("overrides"), py::arg("rhythm"), py::arg("hr"), py::arg("beats"),

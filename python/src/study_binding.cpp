@@ -17,13 +17,18 @@ namespace afsim::python {
 
 namespace {
 
-/// The checks of the CLI's --hr list and --threads (CLI11 ranges in app/commands.cpp).
-void check_study_options(const std::vector<double>& hr_bpm, int threads) {
+/// The checks of the CLI's --hr list and --threads (CLI11 ranges in app/commands.cpp), worded
+/// as the config loader's: each heart rate is resolved as `hr` on the study's base options, so
+/// a rate outside rhythm.hr_bpm's range, or where the rhythm has no RR distribution, gives
+/// the message of afsim.run(hr=...).
+void check_study_options(const ModelArgs& base, const std::vector<double>& hr_bpm, int threads) {
   if (hr_bpm.empty()) throw ConfigError("hr: at least one heart rate is needed");
-  for (double hr : hr_bpm)
-    if (!(hr >= 20.0 && hr <= 250.0))
-      throw ConfigError("hr: " + csv::format_number(hr) + " bpm is not in range [20 - 250]");
-  if (threads < 1 || threads > 256) throw ConfigError("threads must be in [1, 256]");
+  for (double hr : hr_bpm) {
+    ModelArgs at_rate = base;
+    at_rate.hr_bpm = hr;
+    resolve_parameters(at_rate);
+  }
+  if (threads < 1 || threads > 256) throw_out_of_range("threads", threads, "[1, 256]");
 }
 
 py::dict table1_columns(const Table1& t) {
@@ -92,11 +97,11 @@ py::dict study_dict(const StudyResult& r, const Parameters& base) {
   return d;
 }
 
-ModelArgs study_args(std::optional<std::string> preset, std::vector<std::string> overrides,
+ModelArgs study_args(std::optional<std::string> preset, const py::list& overrides,
                      std::optional<std::string> rhythm, std::optional<std::int64_t> beats,
-                     std::optional<std::int64_t> transient, std::optional<std::uint64_t> seed) {
+                     std::optional<std::int64_t> transient, std::optional<std::int64_t> seed) {
   return {std::move(preset),
-          std::move(overrides),
+          set_entries(overrides),
           std::move(rhythm),
           std::nullopt,
           beats,
@@ -110,16 +115,17 @@ ModelArgs study_args(std::optional<std::string> preset, std::vector<std::string>
 void register_studies(py::module_& m) {
   m.def(
       "study",
-      [](std::optional<std::string> preset, std::vector<std::string> overrides,
+      [](std::optional<std::string> preset, const py::list& overrides,
          std::optional<std::string> rhythm, std::vector<double> hr_bpm,
          std::optional<std::int64_t> beats, std::optional<std::int64_t> transient,
-         std::optional<std::uint64_t> seed, int threads) {
-        check_study_options(hr_bpm, threads);
+         std::optional<std::int64_t> seed, int threads) {
         // The study is AF unless asked otherwise (as `afsim study`).
         if (!rhythm) rhythm = "af";
+        const ModelArgs args =
+            study_args(std::move(preset), overrides, std::move(rhythm), beats, transient, seed);
         StudyRequest req;
-        req.base = resolve_parameters(study_args(std::move(preset), std::move(overrides),
-                                                 std::move(rhythm), beats, transient, seed));
+        req.base = resolve_parameters(args);
+        check_study_options(args, hr_bpm, threads);
         req.hr_bpm = std::move(hr_bpm);
         req.threads = threads;
         req.trace_beats = 0;
@@ -134,13 +140,14 @@ void register_studies(py::module_& m) {
       "heart_rates_bpm, parameters (JSON), wall_seconds}.");
   m.def(
       "compare",
-      [](std::optional<std::string> preset, std::vector<std::string> overrides,
-         std::vector<double> hr_bpm, std::optional<std::int64_t> beats,
-         std::optional<std::int64_t> transient, std::optional<std::uint64_t> seed, int threads) {
-        check_study_options(hr_bpm, threads);
+      [](std::optional<std::string> preset, const py::list& overrides, std::vector<double> hr_bpm,
+         std::optional<std::int64_t> beats, std::optional<std::int64_t> transient,
+         std::optional<std::int64_t> seed, int threads) {
+        const ModelArgs args =
+            study_args(std::move(preset), overrides, std::nullopt, beats, transient, seed);
         ComparisonRequest req;
-        req.base = resolve_parameters(study_args(std::move(preset), std::move(overrides),
-                                                 std::nullopt, beats, transient, seed));
+        req.base = resolve_parameters(args);
+        check_study_options(args, hr_bpm, threads);
         req.hr_bpm = std::move(hr_bpm);
         req.threads = threads;
         req.trace_beats = 0;

@@ -295,6 +295,24 @@ TEST_F(ConfigLoader, SetOverridesAcceptEveryValueType) {
   EXPECT_EQ(p.simulation.closure, ClosureDefinition::angle);
 }
 
+TEST_F(ConfigLoader, TextOverrideWithAnOriginIsNamedByIt) {
+  // The Python module passes its `set` entries as text named by the keyword (python/src).
+  ConfigRequest r;
+  ConfigOverride named("heart.lv.V0_ml = -1");
+  named.origin = "set[0] 'heart.lv.V0_ml = -1'";
+  r.overrides = {named};
+  EXPECT_EQ(expect_error(r, {}),
+            "set[0] 'heart.lv.V0_ml = -1':1: key 'heart.lv.V0_ml' = -1 is "
+            "out of range: must be >= 0 ml");
+  r.overrides.front().text = "heart.lv.V0_ml";
+  EXPECT_EQ(expect_error(r, {}),
+            "set[0] 'heart.lv.V0_ml = -1': expected KEY=VALUE, e.g. rhythm.hr_bpm=90");
+  // Without one, the CLI's --set names it.
+  EXPECT_EQ(expect_error(with_overrides({"heart.lv.V0_ml = -1"}), {}),
+            "--set 'heart.lv.V0_ml = -1':1: key 'heart.lv.V0_ml' = -1 is out of range: must be "
+            ">= 0 ml");
+}
+
 // ---------------------------------------------------------------------------------------------
 // parameters_to_toml and parameter_keys
 

@@ -538,9 +538,11 @@ Parameters load_layers(const ConfigRequest& req, std::optional<std::string_view>
       continue;
     }
     const std::string& o = typed_or_text.text;
+    const std::string source =
+        typed_or_text.origin.empty() ? "--set '" + o + "'" : typed_or_text.origin;
     if (o.find('=') == std::string::npos)
-      throw ConfigError("--set '" + o + "': expected KEY=VALUE, e.g. rhythm.hr_bpm=90");
-    FlatConfig layer = parse_toml(o, "--set '" + o + "'");
+      throw ConfigError(source + ": expected KEY=VALUE, e.g. rhythm.hr_bpm=90");
+    FlatConfig layer = parse_toml(o, source);
     // The base is resolved before the overrides apply, so it cannot be one of them.
     if (layer.count("base"))
       throw ConfigError(

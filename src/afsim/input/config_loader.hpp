@@ -53,10 +53,12 @@ struct ConfigOverride {
   bool typed() const { return text.empty(); }
   bool operator==(const ConfigOverride&) const = default;
 
-  std::string text;    ///< the TOML line of a --set override; empty for a typed one
-  std::string key;     ///< typed: the dotted key
-  Value value;         ///< typed: its value
-  std::string origin;  ///< typed: what gave it, for messages ("--hr")
+  std::string text;  ///< the TOML line of a --set override; empty for a typed one
+  std::string key;   ///< typed: the dotted key
+  Value value;       ///< typed: its value
+  /// What gave it, for messages: typed, the option ("--hr"); text, empty for "--set 'TEXT'"
+  /// or another name (the Python module's "set[0] 'TEXT'").
+  std::string origin;
 };
 
 struct ConfigRequest {
