@@ -1,6 +1,7 @@
 """Figures of afsim results with matplotlib (docs/python.md, "afsim.plot").
 
-    pv_loops(run, beats=None, ax=None)         LV pressure-volume loops of traced beats
+    pv_loops(run, beats=None, ax=None)         LV pressure-volume loops of traced beats,
+                                               each labelled with the RR that filled it
     traces(run, columns, ax=None)              signals of the trace against time
     pressure_traces(run, ax=None)              P_la, P_lv, P_sas (the left heart and aorta)
     volume_traces(run, ax=None)                V_la, V_lv
@@ -38,7 +39,7 @@ import pandas as pd  # noqa: E402
 
 import afsim  # noqa: E402
 
-__all__ = ["pv_loops", "traces", "pressure_traces", "volume_traces", "index_vs_hr", "beat_trace"]
+__all__ = ["pv_loops", "pv_loop_label", "traces", "pressure_traces", "volume_traces", "index_vs_hr", "beat_trace"]
 
 AFSIM_COLOUR = "#0072B2"
 PAPER_COLOUR = "#D55E00"
@@ -86,9 +87,23 @@ def _traced_beats(run) -> list[int]:
     return b.loc[b["onset_s"] + b["RR_s"] <= t[-1] + 1.5 * dt, "beat"].astype(int).tolist()
 
 
+def pv_loop_label(run, beat: int) -> str:
+    """The legend entry of beat ``beat``'s PV loop: the interval that filled the volume it
+    ejects, the RR *before* it (RR_s of beat - 1), not its own RR_s, which is the filling at
+    the loop's end (docs/python.md, "PV loops and beats.csv"). The first collected beat's
+    filling interval is not among the collected beats."""
+    prev = run.beats.loc[run.beats["beat"] == beat - 1, "RR_s"]
+    if not prev.empty:
+        return f"beat {beat} (preceding RR {float(prev.iloc[0]):.3f} s)"
+    transient = (run.summary or {}).get("transient_beats", 0)
+    return f"beat {beat} (after the transient)" if transient else \
+        f"beat {beat} (from the initial state)"
+
+
 def pv_loops(run, beats: Iterable[int] | None = None, ax=None, cmap: str = "viridis"):
     """Left-ventricular pressure-volume loops (P_lv against V_lv) of the chosen collected
-    beats (default: every beat of the trace), one colour per beat, labelled with its RR."""
+    beats (default: every beat of the trace), one colour per beat, labelled with the RR
+    interval that filled it, the one before the beat (pv_loop_label)."""
     chosen = list(beats) if beats is not None else _traced_beats(run)
     if not chosen:
         raise ValueError("no complete beat in the trace: use a larger trace_beats")
@@ -96,9 +111,8 @@ def pv_loops(run, beats: Iterable[int] | None = None, ax=None, cmap: str = "viri
     colours = matplotlib.colormaps[cmap](np.linspace(0.0, 0.9, len(chosen)))
     for colour, beat in zip(colours, chosen):
         part = beat_trace(run, beat)
-        rr = float(run.beats.loc[run.beats["beat"] == beat, "RR_s"].iloc[0])
         ax.plot(part["V_lv_ml"], part["P_lv_mmHg"], color=colour, lw=1.5,
-                label=f"beat {beat} (RR {rr:.3f} s)")
+                label=pv_loop_label(run, beat))
     ax.set_xlabel("LV volume [ml]")
     ax.set_ylabel("LV pressure [mmHg]")
     hr = run.summary.get("hr_bpm")

@@ -88,7 +88,9 @@ class RunFiguresTest : public TempDirFixture {
 TEST_F(RunFiguresTest, RendersThreeFiguresWithTheBeatsOfTheInputs) {
   if (!has_gnuplot()) GTEST_SKIP() << "gnuplot is not installed";
   write_run(5);
-  render_run_figures(root_, af_parameters());
+  Parameters p = af_parameters();
+  p.simulation.transient_beats = 20;  // the first beat starts at 10 s
+  render_run_figures(root_, p);
   for (const auto& name : kFigures) expect_rendered(fig(), name);
   EXPECT_EQ(entries(fig()),
             (std::vector<std::string>{"pv_loops.dat", "pv_loops.gp", "pv_loops.png", "pv_loops.svg",
@@ -114,7 +116,11 @@ TEST_F(RunFiguresTest, RendersThreeFiguresWithTheBeatsOfTheInputs) {
     for (const auto& r : rows) EXPECT_DOUBLE_EQ(r[2], static_cast<double>(b + 1)) << "beat";
   }
   const std::string pv = read_text(fig() / "pv_loops.gp");
-  EXPECT_NE(pv.find("title 'beat 3, RR 0.9 s'"), std::string::npos) << pv;
+  // Each loop is keyed by the interval that filled it, the RR before it (beat 3's is beat
+  // 2's, 0.65 s), not by its own (0.9 s); the first beat's is not in beats.csv.
+  EXPECT_NE(pv.find("title 'beat 3, preceding RR 0.65 s'"), std::string::npos) << pv;
+  EXPECT_NE(pv.find("title 'beat 1, after the transient'"), std::string::npos) << pv;
+  EXPECT_EQ(pv.find(", RR 0.9 s"), std::string::npos) << pv;
   EXPECT_NE(pv.find("set xlabel 'V_{lv} [ml]'"), std::string::npos);
   EXPECT_NE(pv.find("set ylabel 'P_{lv} [mmHg]'"), std::string::npos);
   EXPECT_EQ(pv.find("lc palette"), std::string::npos) << "up to 8 beats: one colour each";

@@ -56,6 +56,22 @@ def test_pv_loops_are_the_traced_beats(traced_run, tmp_path):
     save(ax, tmp_path / "pv.png")
 
 
+def test_pv_loops_are_labelled_with_the_rr_that_filled_them(traced_run):
+    ax = aplot.pv_loops(traced_run)
+    rr = traced_run.beats["RR_s"].to_numpy()
+    labels = [l.get_label() for l in ax.lines]
+    # Beat n ejects what filled during the interval before it (RR_s of beat n - 1).
+    assert labels == ["beat 1 (after the transient)"] + [
+        f"beat {n} (preceding RR {rr[n - 2]:.3f} s)" for n in (2, 3, 4)]
+    # That interval sets where the loop starts (its end-diastolic volume at the onset): the
+    # longer the preceding RR, the fuller the ventricle, in the order of the labels' RRs.
+    start = [aplot.beat_trace(traced_run, n)["V_lv_ml"].iloc[0] for n in (2, 3, 4)]
+    assert np.argsort(start).tolist() == np.argsort(rr[0:3]).tolist()
+    matplotlib.pyplot.close(ax.figure)
+    assert aplot.pv_loop_label(afsim.run(hr=75, beats=2, transient=0, trace_beats=1), 1) == \
+        "beat 1 (from the initial state)"
+
+
 def test_pv_loops_of_chosen_beats_into_a_given_axes(traced_run, tmp_path):
     fig, (a, b) = matplotlib.pyplot.subplots(1, 2)
     assert aplot.pv_loops(traced_run, beats=[1, 3], ax=b) is b

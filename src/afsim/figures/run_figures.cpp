@@ -55,6 +55,18 @@ struct Beats {
   std::vector<double> beat, onset_s, rr_s;
 };
 
+/// The key of beat row r's PV loop: the interval that filled the volume it ejects, the RR
+/// *before* it (RR_s of row r - 1), not its own RR_s, which is the filling at the loop's end
+/// (docs/python.md, "PV loops and beats.csv"). The first collected beat's filling interval is
+/// not in beats.csv: the last transient beat's, or none when the run starts from the initial
+/// state.
+std::string pv_loop_title(const Beats& beats, std::size_t r, const Parameters& p) {
+  const std::string beat = "beat " + num(beats.beat[r]);
+  if (r > 0) return beat + ", preceding RR " + short_num(beats.rr_s[r - 1]) + " s";
+  return beat +
+         (p.simulation.transient_beats > 0 ? ", after the transient" : ", from the initial state");
+}
+
 Beats read_beats(const fs::path& run_dir) {
   auto cols = read_csv_columns(run_dir / "beats.csv", "beats.csv", {"beat", "onset_s", "RR_s"});
   return {std::move(cols[0]), std::move(cols[1]), std::move(cols[2])};
@@ -107,13 +119,17 @@ FigureJob make_pv_loops(const fs::path& run_dir, const Parameters& p, const Beat
   const std::string what = "left ventricular pressure-volume loops of the traced beats";
   std::ostringstream d;
   d << "# pv_loops: " << what << " (V_lv_ml, P_lv_mmHg of trace.csv); beat n spans [onset_s,\n"
-    << "# onset_s + RR_s] of beats.csv; one block per beat (gnuplot `index i`)\n"
+    << "# onset_s + RR_s] of beats.csv: it ejects the volume filled during the RR before it\n"
+    << "# (RR_s of beat n - 1) and ends filled during its own RR_s; one block per beat\n"
+    << "# (gnuplot `index i`)\n"
     << "# V_lv[ml] P_lv[mmHg] beat[-] t[s]\n";
   for (std::size_t i = 0; i < blocks.size(); ++i) {
     const Block& bl = blocks[i];
     if (i) d << "\n\n";
     d << "# block " << i << ": beat " << num(beats.beat[bl.beat_row]) << ", onset "
-      << num(beats.onset_s[bl.beat_row]) << " s, RR " << num(beats.rr_s[bl.beat_row]) << " s\n";
+      << num(beats.onset_s[bl.beat_row]) << " s, RR " << num(beats.rr_s[bl.beat_row]) << " s";
+    if (bl.beat_row > 0) d << ", preceding RR " << num(beats.rr_s[bl.beat_row - 1]) << " s";
+    d << '\n';
     for (std::size_t s = bl.first; s <= bl.last; ++s)
       d << num(v[s]) << ' ' << num(pr[s]) << ' ' << num(beats.beat[bl.beat_row]) << ' ' << num(t[s])
         << '\n';
@@ -134,8 +150,7 @@ FigureJob make_pv_loops(const fs::path& run_dir, const Parameters& p, const Beat
       const std::size_t r = blocks[i].beat_row;
       plot << (i ? ", \\\n" : "") << "  " << gp_string(file) << " index " << i
            << " using 1:2 with lines lc rgb " << gp_string(gnuplot::palette_colour(i))
-           << " lw 2 title "
-           << gp_string("beat " + num(beats.beat[r]) + ", RR " + short_num(beats.rr_s[r]) + " s");
+           << " lw 2 title " << gp_string(pv_loop_title(beats, r, p));
     }
   } else {
     const double first = beats.beat[blocks.front().beat_row];
