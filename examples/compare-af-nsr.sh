@@ -5,8 +5,13 @@
 # `afsim compare` runs AF (passive atria, EMG RR) and sinus rhythm (active atria, Gaussian RR)
 # with the same heart at each heart rate (README.md, "AF beside sinus rhythm"). A stiff
 # ventricle fills less passively, so it depends more on the atrial contraction: expect AF to
-# lower the stroke volume more in the stiff heart (measured at 75 bpm, 300 beats: -9.6 % for
-# the reference heart, -12.1 % for the stiff one).
+# lower the stroke volume more in the stiff heart (at 75 bpm and the default 2000 beats,
+# `HRS=75 examples/compare-af-nsr.sh OUT` prints -8.7 % for the reference heart and -11.4 % for
+# the stiff one; checked by scripts/check-doc-numbers.py, the markers below).
+# <!-- doc-run cmp-example: HRS=75 examples/compare-af-nsr.sh {out} -->
+# <!-- doc-block cmp-example stdout -->
+# reference SV in AF vs sinus rhythm:  75 bpm -8.7 %
+# stiff-lv  SV in AF vs sinus rhythm:  75 bpm -11.4 %
 #
 # Run:  examples/compare-af-nsr.sh results/compare-af-nsr
 # Environment: AFSIM (the binary, default build/afsim), BEATS (default 2000), HRS (default

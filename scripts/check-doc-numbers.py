@@ -4,7 +4,7 @@
     scripts/check-doc-numbers.py [--afsim build/afsim] [--long] [--write] [FILE ...]
 
 Each quoted number carries a marker naming the run that produces it, so the number cannot
-drift from the code unnoticed (CTest `doc_numbers`, docs/README-numbers.md says how to add one).
+drift from the code unnoticed (CTest `doc_numbers`, docs/doc-numbers.md says how to add one).
 The markers are HTML comments, invisible in rendered Markdown:
 
     <!-- doc-run NAME: COMMAND -->       a run, defined once per file, shared by its claims
@@ -133,8 +133,9 @@ class Run:
         return float(summary["indexes"][key][stat or "mean"])
 
 
-def block_lines(text: str, start: int) -> tuple[int, int]:
-    """The span [begin, end) of the fenced block or table starting at `start`."""
+def block_lines(text: str, start: int, prefix: str = "") -> tuple[int, int]:
+    """The span [begin, end) of the fenced block, table or paragraph starting at `start`; in a
+    script's comment (`prefix` "# ", the marker's own) the paragraph of prefixed lines."""
     rest = text[start:]
     if rest.startswith("```"):
         first = rest.index("\n") + 1
@@ -144,7 +145,10 @@ def block_lines(text: str, start: int) -> tuple[int, int]:
     table = rest.startswith("|")
     end = 0
     for line in rest.splitlines(keepends=True):
-        if (table and not line.startswith("|")) or not line.strip():
+        body = line[len(prefix):] if line.startswith(prefix) else None
+        if body is None and line.rstrip() == prefix.rstrip() and prefix:
+            break  # "#": a blank comment line
+        if body is None or (table and not body.startswith("|")) or not body.strip():
             break
         end += len(line)
     if end == 0:
@@ -208,6 +212,21 @@ def _nth_number_span(line: str, vary: str | None, n: int) -> tuple[int, int]:
     return spans[n]
 
 
+def fenced_spans(text: str) -> list[tuple[int, int]]:
+    """The [start, end) spans of fenced code blocks (``` or ~~~): markers there are examples."""
+    spans, pos, opened = [], 0, None
+    for line in text.splitlines(keepends=True):
+        fence = line.lstrip()[:3]
+        if fence in ("```", "~~~"):
+            if opened is None:
+                opened = (pos, fence)
+            elif fence == opened[1]:
+                spans.append((opened[0], pos + len(line)))
+                opened = None
+        pos += len(line)
+    return spans
+
+
 def collect_files(args_files: list[str]) -> list[Path]:
     files = []
     for pattern in args_files or DEFAULT_FILES:
@@ -228,8 +247,12 @@ def main() -> int:
 
     texts = {f: f.read_text() for f in collect_files(args.files)}
     runs: dict[tuple[Path, str], Run] = {}
+    def live(text: str, matches):
+        spans = fenced_spans(text)
+        return [m for m in matches if not any(a <= m.start() < b for a, b in spans)]
+
     for f, text in texts.items():
-        for m in RUN_RE.finditer(text):
+        for m in live(text, RUN_RE.finditer(text)):
             rel = f.relative_to(SOURCE)
             line = text.count("\n", 0, m.start()) + 1
             runs[(f, m.group(1))] = Run(m.group(1), " ".join(m.group(3).split()),
@@ -255,7 +278,7 @@ def main() -> int:
                 return run if run in wanted and not run.error else None
 
             edits = []  # (start, end, replacement)
-            for m in CLAIM_RE.finditer(text):
+            for m in live(text, CLAIM_RE.finditer(text)):
                 try:
                     run = run_of(m.group(2), m.start())
                     if run is None:
@@ -273,14 +296,17 @@ def main() -> int:
                         edits.append((m.start(1), m.end(1), now))
                 except (Failure, KeyError, OSError, ValueError) as e:
                     problems.append(f"{where(m.start())}: {e}")
-            for m in BLOCK_RE.finditer(text):
+            for m in live(text, BLOCK_RE.finditer(text)):
                 try:
                     run = run_of(m.group(1), m.start())
                     if run is None:
                         skipped += 1
                         continue
-                    a, b = block_lines(text, m.end())
-                    found, rewritten = check_block(run, m.group(2), m.group(3), text[a:b])
+                    prefix = text[text.rfind("\n", 0, m.start()) + 1:m.start()]
+                    a, b = block_lines(text, m.end(), prefix)
+                    body = "".join(l[len(prefix):] for l in text[a:b].splitlines(keepends=True))
+                    found, rewritten = check_block(run, m.group(2), m.group(3), body)
+                    rewritten = "".join(prefix + l for l in rewritten.splitlines(keepends=True))
                     checked += 1
                     problems += [f"{where(m.start())}: {p}" for p in found]
                     if found:

@@ -63,3 +63,19 @@ endif()
 # The layer graph that CMakeLists.txt declares (afsim_layer), checked against every include.
 target_compile_definitions(test_layers PRIVATE
   AFSIM_LAYER_GRAPH="${CMAKE_BINARY_DIR}/generated/afsim_layers.txt")
+# The numbers that README.md, docs/ and examples/ quote from runs, against the runs their
+# markers name (scripts/check-doc-numbers.py; docs/doc-numbers.md). The long runs (the
+# 5000-beat study and comparison over five rates) are left to `check-doc-numbers.py --long`.
+# Needs only Python's standard library; not in the sanitizer build (the runs are ~20 s of CPU).
+find_package(Python3 COMPONENTS Interpreter QUIET)
+if(Python3_Interpreter_FOUND AND NOT AFSIM_SANITIZE)
+  add_test(NAME doc_numbers COMMAND "${Python3_EXECUTABLE}"
+    "${CMAKE_SOURCE_DIR}/scripts/check-doc-numbers.py" --afsim "$<TARGET_FILE:afsim>")
+  # The checker itself: a drifted number and a drifted block line are reported as such.
+  add_test(NAME doc_numbers_detects_drift COMMAND "${Python3_EXECUTABLE}"
+    "${CMAKE_SOURCE_DIR}/scripts/check-doc-numbers.py" --afsim "$<TARGET_FILE:afsim>"
+    tests/docs/drifted-numbers.md)
+  set_tests_properties(doc_numbers doc_numbers_detects_drift PROPERTIES LABELS docs)
+  set_tests_properties(doc_numbers_detects_drift PROPERTIES PASS_REGULAR_EXPRESSION
+    "drifted-numbers.md:6: quotes 9.99, run r gives 1.00.*prints: hr_bpm = 60.0  # bpm.*2 problems")
+endif()

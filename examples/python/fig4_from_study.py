@@ -8,7 +8,7 @@
 # the paper's (Table 1). The same panels as `afsim study`'s fig4_lv_mechano_energetics
 # (src/afsim/figures/study_figures.cpp).
 #
-#     PYTHONPATH=build-py/python /usr/bin/python3 examples/python/fig4_from_study.py \
+#     PYTHONPATH=build/python /usr/bin/python3 examples/python/fig4_from_study.py \
 #         [--beats 5000] [--threads 2] [--out fig4.png]
 #
 # Runs as a script, or cell by cell (`# %%`) in an editor that knows the format. Run by

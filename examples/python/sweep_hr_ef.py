@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Sweep the mean heart rate of AF and plot the ejection fraction (mean +- SD over beats).
 
-    PYTHONPATH=build-py/python /usr/bin/python3 examples/python/sweep_hr_ef.py ef.png \
+    PYTHONPATH=build/python /usr/bin/python3 examples/python/sweep_hr_ef.py ef.png \
         [--hr 50,60,...,130] [--beats 500] [--seed 1] [--threads 2]
 
 Each heart rate is one afsim.run; they run in a thread pool, in parallel, because afsim releases

@@ -2,7 +2,7 @@
 
 CTest runs them with PYTHONPATH=<build>/python, AFSIM_BINARY=<build>/afsim (the CLI the module
 is compared with) and AFSIM_SOURCE_DIR (python/CMakeLists.txt). By hand:
-    PYTHONPATH=build-py/python AFSIM_BINARY=build-py/afsim /usr/bin/python3 -m pytest tests/python
+    PYTHONPATH=build/python AFSIM_BINARY=build/afsim /usr/bin/python3 -m pytest tests/python
 """
 
 import os

@@ -2,8 +2,11 @@
 say: the sweep's EF equals afsim.run's and falls with heart rate (61 -> 39 % in the paper);
 Fig 4's maximum % variations are the study's."""
 
+import os
+import re
 import subprocess
 import sys
+from pathlib import Path
 
 import afsim
 import pytest
@@ -51,3 +54,59 @@ def test_fig4_from_study(source_dir, tmp_path):
         assert afsim_var == pytest.approx(study.loc[key, "max_var_pct"], abs=1e-6)
     assert out.strip().endswith(f"wrote {png}")
     assert_png(png)
+
+
+def header_command(path):
+    """The command line of an example's header: `PYTHONPATH=... /usr/bin/python3 examples/...`
+    with its continuation line, without the optional [...] arguments."""
+    lines = path.read_text().splitlines()
+    for i, line in enumerate(lines):
+        text = line.lstrip("# ").strip()
+        if text.startswith("PYTHONPATH="):
+            while text.endswith("\\"):
+                i += 1
+                text = text[:-1] + " " + lines[i].lstrip("# ").strip()
+            return re.sub(r"\s*\[[^\]]*\]", "", text)
+    raise AssertionError(f"{path.name}: no PYTHONPATH= command in its header")
+
+
+def test_the_documented_paths_are_the_builds(source_dir):
+    # The build directory of `make` (Makefile: BUILD ?= build) holds the package in python/
+    # and the CLI (python/CMakeLists.txt); CTest's PYTHONPATH and AFSIM_BINARY are the same.
+    assert re.search(r"^BUILD \?= build$", (source_dir / "Makefile").read_text(), re.M)
+    build = Path(os.environ["PYTHONPATH"].split(os.pathsep)[0])
+    assert build.name == "python" and Path(os.environ["AFSIM_BINARY"]).parent == build.parent
+    files = [source_dir / "README.md", source_dir / "docs" / "python.md",
+             source_dir / "tests" / "python" / "conftest.py",
+             *sorted((source_dir / "examples" / "python").glob("*.py"))]
+    for f in files:
+        text = f.read_text()
+        # Placeholders (PREFIX/..., <build>/python) aside, the path is build/python.
+        paths = {p for p in re.findall(r"PYTHONPATH=(\S+)", text)
+                 if not p.startswith(("PREFIX/", "<build>"))}
+        assert paths <= {"build/python"}, f.name
+        binaries = {b for b in re.findall(r"AFSIM_BINARY=(\S+)", text)
+                    if not b.startswith("<build>")}
+        assert binaries <= {"build/afsim"}, f.name
+        commands = r"PYTHONPATH=build/python (?:AFSIM_BINARY=\S+ )?(\S+)"
+        for interpreter in re.findall(commands, text):
+            assert interpreter == "/usr/bin/python3", f.name
+
+
+@pytest.mark.parametrize("name, extra", [
+    ("sweep_hr_ef.py", "--hr 60,120 --beats 3 --threads 1"),
+    ("fig4_from_study.py", "--beats 3 --threads 1 --out fig4.png"),
+])
+def test_the_header_command_runs_as_written(source_dir, tmp_path, name, extra):
+    # From a directory laid out as the source tree after `make` (build/, examples/), the
+    # header's command line as written, with a few beats.
+    build = Path(os.environ["PYTHONPATH"].split(os.pathsep)[0]).parent
+    (tmp_path / "build").symlink_to(build)
+    (tmp_path / "examples").symlink_to(source_dir / "examples")
+    command = header_command(source_dir / "examples" / "python" / name)
+    assert command.startswith(f"PYTHONPATH=build/python /usr/bin/python3 examples/python/{name}")
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+    p = subprocess.run(command + " " + extra, shell=True, cwd=tmp_path, env=env,
+                       capture_output=True, text=True, timeout=600)
+    assert p.returncode == 0, p.stderr
+    assert list(tmp_path.glob("*.png")), p.stdout
