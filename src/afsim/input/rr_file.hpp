@@ -15,7 +15,8 @@
 //   numbered column (format.column = a number N >= 1, "2"): every line holds the same number of
 //     fields separated by spaces or tabs, no header; the intervals are field N (from 1), e.g.
 //     column 2 of `ann2rr -V -v` (start time, interval, end time).
-//   CSV (format.column = NAME, not a number): the first line is a header of comma-separated column names
+//   CSV (format.column = NAME, not a number): the first line is a header of comma-separated column
+//   names
 //     (RFC 4180: a field may be double-quoted, "" is a quote inside it); NAME must appear in it
 //     exactly once; every following line has as many fields, and the intervals are the NAME
 //     column.

@@ -51,8 +51,8 @@ std::string FidelityReport::summary_line() const {
     os << "at " << rates(compared_hr_bpm) << " (the paper has no " << rates(uncompared_hr_bpm)
        << "): ";
   if (trends_total == 0) {
-    os << means_ok << "/" << means_total << " means within " << targets.mean_pct << " %, "
-       << sds_ok << "/" << sds_total << " SDs within " << targets.sd_pct
+    os << means_ok << "/" << means_total << " means within " << targets.mean_pct << " %, " << sds_ok
+       << "/" << sds_total << " SDs within " << targets.sd_pct
        << " %; trends and bold classes need " << rates({paper_hr_bpm.front(), paper_hr_bpm.back()});
     return os.str();
   }

@@ -43,9 +43,9 @@ struct FidelityReport {
   int sds_total = 0, sds_ok = 0;
   int trends_total = 0, trends_ok = 0;
   int bold_total = 0, bold_ok = 0;
-  std::vector<double> paper_hr_bpm;      ///< the paper's heart rates (50, 70, 90, 110, 130)
-  std::vector<double> compared_hr_bpm;   ///< the simulated rates the paper has
-  std::vector<double> uncompared_hr_bpm; ///< the simulated rates the paper lacks
+  std::vector<double> paper_hr_bpm;       ///< the paper's heart rates (50, 70, 90, 110, 130)
+  std::vector<double> compared_hr_bpm;    ///< the simulated rates the paper has
+  std::vector<double> uncompared_hr_bpm;  ///< the simulated rates the paper lacks
   /// "143/145 means within 5 %, 120/145 SDs within 25 %, 29/29 trends, 28/29 bold classes
   /// agree"; with rates the paper lacks, it says which were compared ("at 90 bpm (the paper
   /// has no 60 bpm): 29/29 means ..., trends and bold classes need 50 and 130 bpm"), and
