@@ -138,5 +138,42 @@ TEST(GeneratedDesign, LatinHypercubeHasOnePointPerStratumAndIsSeeded) {
   EXPECT_EQ(std::stod(design_value_text("x", 1.0 / 3.0)), 1.0 / 3.0);
 }
 
+// Issue 24, item 8: a generated design names the option that made it, not "design.csv".
+TEST(GeneratedDesign, ErrorsNameTheOptionNotAFile) {
+  auto grid_error = [](const std::vector<std::string>& axes) {
+    try {
+      std::vector<DesignRange> rs;
+      for (const auto& a : axes) rs.push_back(parse_design_range(a, true, "--grid"));
+      const Design d = grid_design(rs);
+      for (std::size_t i = 0; i < d.rows.size(); ++i) case_parameters({}, d, i);
+    } catch (const DesignError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  EXPECT_EQ(grid_error({"heart.lv.E_activ_mmHg_per_ml=2:3:3"}),
+            "--grid 'heart.lv.E_activ_mmHg_per_ml=2:3:3': unknown key "
+            "'heart.lv.E_activ_mmHg_per_ml' (did you mean 'heart.lv.E_active_mmHg_per_ml'?) (a "
+            "KEY is a configuration key or hr, seed, beats)");
+  EXPECT_EQ(grid_error({"hr=70:80:2", "heart.lv.E_active_mmHg_per_ml=-1:1:3"}),
+            "--grid 'heart.lv.E_active_mmHg_per_ml=-1:1:3': case 1 (-1.0): key "
+            "'heart.lv.E_active_mmHg_per_ml' = -1 is out of range: must be >= 0 mmHg/ml");
+  // A relation between values names the column of its key and the case.
+  const std::string af = grid_error({"hr=45:70:2"});
+  EXPECT_EQ(af.rfind("--grid 'hr=45:70:2': case 1 (45.0): rhythm.hr_bpm = 45", 0), 0u) << af;
+  EXPECT_EQ(grid_error({"hr=60:70:2", "rhythm.hr_bpm=60:70:2"}),
+            "--grid 'rhythm.hr_bpm=60:70:2': sets rhythm.hr_bpm again (as --grid 'hr=60:70:2')");
+  // LHS columns name their --range.
+  try {
+    lhs_design({parse_design_range("heart.lv.V0_mll=1:2", false, "--range")}, 3, 1);
+    FAIL() << "no error";
+  } catch (const DesignError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("--range 'heart.lv.V0_mll=1:2': unknown key", 0), 0u)
+        << e.what();
+  }
+  // A design file keeps FILE:LINE:COLUMN.
+  EXPECT_EQ(case_error("hr,heart.lv.E_active_mmHg_per_ml\n70,-1\n").rfind("d.csv:2:2: ", 0), 0u);
+}
+
 }  // namespace
 }  // namespace afsim

@@ -33,19 +33,18 @@ ConfigRequest case_request(const ConfigRequest& base, const Design& d, std::size
 }
 
 Parameters case_parameters(const ConfigRequest& base, const Design& d, std::size_t row) {
-  const std::size_t line = row < d.lines.size() ? d.lines[row] : row + 2;
-  const std::string at_row = d.source + ":" + std::to_string(line) + ":";
+  const std::string at_row = design_row_where(d, row);
   const ConfigRequest req = case_request(base, d, row);
   for (std::size_t j = 0; j < d.columns.size(); ++j) {
     if (d.columns[j] != "preset") continue;
     if (base.file)
-      throw DesignError(at_row + std::to_string(j + 1) +
-                        ": a preset column cannot go with --config (the file names its base)");
+      throw DesignError(design_cell_where(d, row, j) +
+                        "a preset column cannot go with --config (the file names its base)");
     const auto names = preset_names();
     if (std::find(names.begin(), names.end(), *req.preset) == names.end()) {
       std::string list;
       for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
-      throw DesignError(at_row + std::to_string(j + 1) + ": unknown preset '" + *req.preset +
+      throw DesignError(design_cell_where(d, row, j) + "unknown preset '" + *req.preset +
                         "' (available: " + list + ")");
     }
   }
@@ -62,15 +61,15 @@ Parameters case_parameters(const ConfigRequest& base, const Design& d, std::size
       auto rest = m.substr(prefix.size());
       if (const auto colon = rest.find(": "); colon != std::string::npos)
         rest = rest.substr(colon + 2);
-      throw DesignError(at_row + std::to_string(j + 1) + ": " + rest);
+      throw DesignError(design_cell_where(d, row, j) + rest);
     }
     // A relation between values ("rhythm.hr_bpm = 45 is outside ..."): the column of its key.
     for (std::size_t j = 0; j < d.columns.size(); ++j) {
       const std::string key = design_column_key(d.columns[j]);
       if (m.rfind(key + " ", 0) == 0 || m.rfind(key + ":", 0) == 0)
-        throw DesignError(at_row + std::to_string(j + 1) + ": " + m);
+        throw DesignError(design_cell_where(d, row, j) + m);
     }
-    throw DesignError(at_row + " " + m);
+    throw DesignError(at_row + m);
   }
 }
 

@@ -5,7 +5,8 @@
 // override per design column, so a column wins over every option and is validated, with the config
 // loader's message, as the key it stands for. A failure is a DesignError "SOURCE:LINE:COLUMN: <the
 // loader's message>" (the column of the offending cell; a relation between values, e.g. a heart
-// rate outside the AF law's range, names the row only: "SOURCE:LINE: ...").
+// rate outside the AF law's range, names the row only: "SOURCE:LINE: ..."); a generated design
+// names the option, the case and the value instead (design_cell_where, design_row_where).
 #include <string>
 #include <vector>
 

@@ -38,6 +38,8 @@ std::string where(const Design& d, std::size_t line, std::size_t column) {
   return d.source + ":" + std::to_string(line) + ":" + std::to_string(column) + ": ";
 }
 
+bool generated_design(const Design& d) { return d.column_options.size() == d.columns.size(); }
+
 bool is_integer_column(const std::string& column) {
   const std::string key = design_column_key(column);
   return key == "simulation.seed" || key == "simulation.beats" ||
@@ -55,13 +57,36 @@ std::string design_column_key(const std::string& column) {
   return it == aliases.end() ? column : it->second;
 }
 
+std::string design_cell_where(const Design& d, std::size_t row, std::size_t column) {
+  if (generated_design(d) && column < d.columns.size()) {
+    std::string at = d.column_options[column] + ": ";
+    if (row != std::string::npos && row < d.rows.size())
+      at += "case " + std::to_string(row + 1) + " (" + d.rows[row].at(column) + "): ";
+    return at;
+  }
+  if (row == std::string::npos) return where(d, 1, column + 1);
+  const std::size_t line = row < d.lines.size() ? d.lines[row] : row + 2;
+  return where(d, line, column + 1);
+}
+
+std::string design_row_where(const Design& d, std::size_t row) {
+  if (generated_design(d) && row < d.rows.size()) {
+    std::string at = "case " + std::to_string(row + 1) + " (";
+    for (std::size_t j = 0; j < d.columns.size(); ++j)
+      at += (j ? ", " : "") + d.columns[j] + " = " + d.rows[row].at(j);
+    return at + "): ";
+  }
+  const std::size_t line = row < d.lines.size() ? d.lines[row] : row + 2;
+  return d.source + ":" + std::to_string(line) + ": ";
+}
+
 void check_design_columns(const Design& d) {
   const auto keys = parameter_keys();
   const std::set<std::string> known(keys.begin(), keys.end());
   std::map<std::string, std::size_t> seen;  // key -> 1-based column
   for (std::size_t j = 0; j < d.columns.size(); ++j) {
     const std::string& c = d.columns[j];
-    const std::string at = where(d, 1, j + 1);
+    const std::string at = design_cell_where(d, std::string::npos, j);
     if (c.empty()) throw DesignError(at + "empty column name");
     const std::string key = design_column_key(c);
     if (key != "preset" && !known.count(key)) {
@@ -77,11 +102,18 @@ void check_design_columns(const Design& d) {
         if (pos != std::string::npos) what = m.substr(pos);
       }
       throw DesignError(at + what +
-                        " (columns are configuration keys or hr, rhythm, seed, beats, preset)");
+                        (generated_design(d)
+                             ? std::string(" (a KEY is a configuration key or hr, seed, beats)")
+                             : std::string(" (columns are configuration keys or hr, rhythm, "
+                                           "seed, beats, preset)")));
     }
-    if (const auto it = seen.find(key); it != seen.end())
+    if (const auto it = seen.find(key); it != seen.end()) {
+      if (generated_design(d))
+        throw DesignError(at + "sets " + key + " again (as " + d.column_options[it->second - 1] +
+                          ")");
       throw DesignError(at + "column '" + c + "' sets " + key + " again (column " +
                         std::to_string(it->second) + ": '" + d.columns[it->second - 1] + "')");
+    }
     seen[key] = j + 1;
   }
 }
@@ -160,6 +192,7 @@ DesignRange parse_design_range(const std::string& text, bool with_count,
   if (eq == std::string::npos) throw bad("no '='");
   DesignRange r;
   r.key = trim(std::string_view(text).substr(0, eq));
+  r.option = option + " '" + text + "'";
   if (r.key.empty()) throw bad("no key");
   std::vector<std::string> parts;
   std::string rest = text.substr(eq + 1);
@@ -206,7 +239,10 @@ namespace {
 Design generated(const std::vector<DesignRange>& ranges) {
   Design d;
   d.source = "design.csv";
-  for (const auto& r : ranges) d.columns.push_back(r.key);
+  for (const auto& r : ranges) {
+    d.columns.push_back(r.key);
+    d.column_options.push_back(r.option.empty() ? r.key : r.option);
+  }
   check_design_columns(d);
   return d;
 }

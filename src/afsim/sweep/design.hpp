@@ -8,7 +8,8 @@
 // name). A file is CSV without quoting: a header line, then one line per case; cells are split
 // at ',' and trimmed of spaces; blank lines and lines starting with '#' are skipped (their line
 // numbers still count in messages). Errors are DesignError "FILE:LINE:COLUMN: what is wrong"
-// (LINE as an editor counts it, COLUMN the 1-based cell number).
+// (LINE as an editor counts it, COLUMN the 1-based cell number); in a generated design they
+// name the option instead: "--grid 'KEY=LO:HI:N': case 3 (300.0): what is wrong".
 //
 // Generated designs:
 //   grid  full factorial over axes KEY=LO:HI:N, value k of an axis lo + k (hi - lo) / (N - 1)
@@ -41,7 +42,19 @@ struct Design {
   std::vector<std::vector<std::string>> rows;  ///< rows[i][j]: column j of case i (TOML text)
   std::string source = "design.csv";           ///< names the design in messages
   std::vector<std::size_t> lines;              ///< line of each row in `source` (1 = header)
+  /// A generated design (--grid, --range): the option that made each column, e.g.
+  /// "--grid 'hr=60:120:3'", named in messages instead of a file the user never wrote.
+  /// Empty for a design file.
+  std::vector<std::string> column_options;
 };
+
+/// Where a message about `column` (0-based) of case `row` (0-based; npos: the header) points:
+/// "SOURCE:LINE:COLUMN: " for a file, "OPTION: " (the header) or "OPTION: case N (VALUE): " for
+/// a generated design.
+std::string design_cell_where(const Design& d, std::size_t row, std::size_t column);
+/// Where a message about case `row` as a whole points: "SOURCE:LINE: " for a file,
+/// "case N (KEY = VALUE, ...): " for a generated design.
+std::string design_row_where(const Design& d, std::size_t row);
 
 /// Parses a design file's text; checks the header (known keys, no duplicates, including an
 /// alias and its key) and the shape of every row (cell count, no empty cell). Values are
@@ -53,13 +66,14 @@ Design read_design_csv(const std::filesystem::path& file);
 std::string design_to_csv(const Design& d);
 
 /// Checks the columns: each a configuration key or an alias, no key twice. Throws DesignError
-/// "SOURCE:1:COLUMN: ...".
+/// "SOURCE:1:COLUMN: ..." (a generated design: "OPTION: ...").
 void check_design_columns(const Design& d);
 
 struct DesignRange {
   std::string key;
   double lo = 0, hi = 0;
   std::int64_t n = 0;  ///< grid points (grid axes only)
+  std::string option;  ///< the option it came from, e.g. "--grid 'hr=60:120:3'" (messages)
 };
 /// "KEY=LO:HI" (with_count false) or "KEY=LO:HI:N"; DesignError naming `option` and the text.
 DesignRange parse_design_range(const std::string& text, bool with_count, const std::string& option);
