@@ -9,6 +9,7 @@
 #include <memory>
 #include <thread>
 
+#include "afsim/figures/sobol_figure.hpp"
 #include "afsim/output/atomic_file.hpp"
 #include "afsim/sweep/case_parameters.hpp"
 #include "afsim/sweep/mpi_pool.hpp"
@@ -73,29 +74,41 @@ struct SensitivityCommand {
   }
 
   int finish(const SweepResult& r, const SweepPlan& p, const SensitivitySpec& spec) const {
+    const SensitivityDrops drops = sensitivity_drops(spec, r.records);
+    if (drops.no_estimate()) {
+      // No Sobol table of NaN: the cases (cases.csv, cases/) stay for a look and --resume.
+      std::cerr << "afsim: no Sobol indices: " << drops.summary()
+                << " (at least 2 are needed); the cases are in " << p.out.string()
+                << "/cases.csv\n";
+      return kSimulationFailure;
+    }
     const auto rows = sensitivity_table(spec, r.records);
     const std::string warning = write_sensitivity_outputs(
-        p.out, spec, rows, no_figures ? std::vector<std::string>{} : figure);
+        p.out, spec, rows, no_figures ? std::vector<std::string>{} : figure, drops);
     if (!warning.empty()) std::cerr << "afsim: warning: " << warning << '\n';
     if (!quiet) {
       std::cout << "afsim sensitivity: " << spec.ranges.size() << " parameters, N = " << spec.n
-                << ", " << r.records.size() << " runs (" << r.failed << " failed) in " << std::fixed
-                << std::setprecision(1) << r.wall_seconds << " s -> " << p.out.string()
-                << "/sobol.csv\n";
+                << ", " << r.records.size() << " runs (" << r.failed << " failed";
+      if (drops.base_samples_dropped > 0)
+        std::cout << ", " << drops.base_samples_dropped << " of " << drops.base_samples
+                  << " base samples left out";
+      std::cout << ") in " << std::fixed << std::setprecision(1) << r.wall_seconds << " s -> "
+                << p.out.string() << "/sobol.csv\n";
+      std::vector<std::string> keys;
+      for (const auto& range : spec.ranges) keys.push_back(range.key);
+      const auto labels = sobol_parameter_labels(keys);  // the figure's: systemic.artery.C
       for (const auto& row : rows) {
         if (std::find(figure.begin(), figure.end(), row.output) == figure.end()) continue;
         std::cout << "  " << row.output << ":";
         for (std::size_t i = 0; i < spec.ranges.size(); ++i)
-          std::cout << "  " << spec.ranges[i].key.substr(spec.ranges[i].key.find('.') + 1) << " S1 "
-                    << std::setprecision(2) << row.indices.first[i].value << " ST "
-                    << row.indices.total[i].value;
+          std::cout << "  " << labels[i] << " S1 " << std::setprecision(2)
+                    << row.indices.first[i].value << " ST " << row.indices.total[i].value;
         std::cout << '\n';
       }
       std::cout.unsetf(std::ios::fixed);
     }
     if (r.failed > 0)
-      std::cerr << "afsim: warning: " << r.failed
-                << " runs failed; their base samples are left out (n_used in sobol.csv)\n";
+      std::cerr << "afsim: warning: " << drops.summary() << " (n_used in sobol.csv)\n";
     return kOk;
   }
 
@@ -105,6 +118,7 @@ struct SensitivityCommand {
                    model.shortcuts.beats || model.shortcuts.transient || model.shortcuts.seed))
       throw ConfigError("--resume DIR takes the ranges and the options from DIR/manifest.json");
     if (!resume && out.empty()) throw ConfigError("--out is required (or --resume DIR)");
+    if (!no_figures) check_sensitivity_figure_outputs(figure);  // before anything runs
     SweepSettings settings;
     settings.resume = resume.has_value();
     settings.cancel = &cancel_flag();
@@ -158,7 +172,7 @@ Command add_sensitivity_command(CLI::App& app) {
   auto* threads = cmd->add_option("--threads", st->threads,
                                   "Runs in parallel (default: all cores; under mpirun: per "
                                   "rank, default 1)")
-                      ->check(CLI::Range(1, 1024));
+                      ->check(CLI::Range(1, 256));
   cmd->add_flag("--quiet", st->quiet, "No summary");
   return {cmd, [st, threads] {
             st->threads_given = threads->count() > 0;

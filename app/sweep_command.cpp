@@ -223,7 +223,7 @@ Command add_sweep_command(CLI::App& app) {
   auto* threads = cmd->add_option("--threads", st->threads,
                                   "Cases run in parallel (default: all cores; under mpirun: "
                                   "per rank, default 1)")
-                      ->check(CLI::Range(1, 1024));
+                      ->check(CLI::Range(1, 256));
   cmd->add_flag("--keep-beats", st->keep_beats, "Also write cases/<case>.beats.csv per case");
   cmd->add_flag("--quiet", st->quiet, "No progress bar and no summary line");
   return {cmd, [st, threads] {

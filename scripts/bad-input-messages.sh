@@ -64,8 +64,15 @@ trap 'rm -f "$tmp"' EXIT
     --out "$work/study"
   interrupted 'SIGINT during `afsim study`' \
     "$build/afsim" study --beats 100000 --quiet --no-figures --out "$work/study2"
-  left=$(find "$work" -mindepth 1 -maxdepth 1 ! -name 'err*' | wc -l)
-  printf '\nOutputs left in the scratch directory by these four runs: %s.\n' "$left"
+  row 'a sweep case without a valid beat (`heart.lv.E_passive_mmHg_per_ml` = 14)' 400 \
+    "$build/afsim" sweep --grid heart.lv.E_passive_mmHg_per_ml=0.07:14:2 --beats 3 --transient 2 \
+    --quiet --out "$work/sweeps/sweep"
+  row '`afsim sensitivity` whose every run fails' 400 \
+    "$build/afsim" sensitivity --range heart.lv.E_passive_mmHg_per_ml=12:14 --range hr=70:80 \
+    --n 2 --beats 3 --transient 2 --no-figures --quiet --out "$work/sweeps/sa"
+  left=$(find "$work" -mindepth 1 -maxdepth 1 ! -name 'err*' ! -name sweeps | wc -l)
+  printf '\nOutputs left in the scratch directory by the four runs and studies: %s (the sweep and\n' "$left"
+  printf 'the sensitivity keep their finished cases, cases.csv and cases/, by design).\n'
   set -e
   rm -rf "$work"
 } >"$out.tmp"

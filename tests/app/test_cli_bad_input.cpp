@@ -814,6 +814,53 @@ TEST_F(CliBadInput, CompareSetsTheRhythmsItself) {
   expect_input_error({"compare", "--trace-beats", "0"}, {"--trace-beats 0", "--no-figures"});
 }
 
+// afsim sweep and afsim sensitivity check the whole design, and name what the user typed, before
+// anything runs (issue 24, item 8: a generated design is no file the user wrote).
+TEST_F(CliBadInput, SweepDesignFileUnknownKeyNamesFileLineColumn) {
+  write_text(root_ / "d.csv", "hr,heart.lv.E_activ_mmHg_per_ml\n70,2\n");
+  expect_input_error({"sweep", "--design", (root_ / "d.csv").string(), "--quiet"},
+                     {(root_ / "d.csv").string() + ":1:2: unknown key",
+                      "did you mean 'heart.lv.E_active_mmHg_per_ml'"});
+}
+
+TEST_F(CliBadInput, SweepGridUnknownKeyNamesTheOption) {
+  const auto line =
+      expect_input_error({"sweep", "--grid", "heart.lv.E_activ_mmHg_per_ml=2:3:3", "--quiet"},
+                         {"--grid 'heart.lv.E_activ_mmHg_per_ml=2:3:3': unknown key",
+                          "did you mean 'heart.lv.E_active_mmHg_per_ml'"});
+  EXPECT_EQ(line.find("design.csv"), std::string::npos) << line;
+}
+
+TEST_F(CliBadInput, SweepGridValueOutOfRangeNamesTheOptionAndCase) {
+  expect_input_error(
+      {"sweep", "--grid", "hr=70:80:2", "--grid", "heart.lv.E_active_mmHg_per_ml=-1:1:3",
+       "--quiet"},
+      {"--grid 'heart.lv.E_active_mmHg_per_ml=-1:1:3': case 1 (-1.0): key", "out of range"});
+}
+
+TEST_F(CliBadInput, SweepLhsRangeUnknownKeyNamesTheOption) {
+  expect_input_error({"sweep", "--lhs", "3", "--range", "heart.lv.V0_mll=1:2", "--quiet"},
+                     {"--range 'heart.lv.V0_mll=1:2': unknown key", "'heart.lv.V0_ml'"});
+}
+
+TEST_F(CliBadInput, SweepThreadsAboveTheCap) {
+  expect_input_error({"sweep", "--grid", "hr=70:80:2", "--threads", "300", "--quiet"},
+                     {"--threads", "1 to 256"});
+}
+
+TEST_F(CliBadInput, SensitivityRangeUnknownKeyNamesTheOption) {
+  expect_input_error({"sensitivity", "--range", "heart.lv.E_activ_mmHg_per_ml=2:3", "--range",
+                      "hr=60:70", "--n", "2", "--quiet"},
+                     {"--range 'heart.lv.E_activ_mmHg_per_ml=2:3': unknown key",
+                      "did you mean 'heart.lv.E_active_mmHg_per_ml'"});
+}
+
+TEST_F(CliBadInput, SensitivityUnknownFigureIndex) {
+  expect_input_error({"sensitivity", "--range", "heart.lv.E_active_mmHg_per_ml=2:3", "--range",
+                      "hr=60:70", "--n", "2", "--figure", "SV,S_V", "--quiet"},
+                     {"--figure: no index 'S_V'", "SW_PVA"});
+}
+
 TEST_F(CliBadInput, InterruptedCompareLeavesNothing) {
   const fs::path top = root_ / "a";
   const fs::path out = top / "cmp";

@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <set>
+#include <sstream>
 #include <thread>
 
 #include "support/afsim_process.hpp"
@@ -25,6 +27,29 @@ class SweepCli : public testing_support::TempDirFixture {
   RunResult afsim(const std::vector<std::string>& args) { return run_afsim(args, root_); }
 };
 
+/// Runs argv_s (argv_s[0] a path, no shell) with stdout and stderr in capture/.mpirun-output
+/// and returns its exit code (printing the output when it is not 0).
+[[maybe_unused]] int spawn_and_wait(std::vector<std::string> argv_s, const fs::path& capture) {
+  std::vector<char*> argv;
+  for (auto& s : argv_s) argv.push_back(s.data());
+  argv.push_back(nullptr);
+  const auto out = capture / ".mpirun-output";
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&fa, 1, 2);
+  pid_t pid = -1;
+  const int rc = posix_spawn(&pid, argv_s.at(0).c_str(), &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  if (rc != 0) return -1;
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    std::cerr << argv_s[0] << " output:\n" << read_text(out) << '\n';
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
 /// Runs `mpirun ... -n ranks afsim args` (no shell) and returns its exit code.
 int run_mpirun([[maybe_unused]] int ranks, [[maybe_unused]] const std::vector<std::string>& args,
                [[maybe_unused]] const fs::path& capture) {
@@ -38,24 +63,7 @@ int run_mpirun([[maybe_unused]] int ranks, [[maybe_unused]] const std::vector<st
 #endif
   argv_s.insert(argv_s.end(), {"-n", std::to_string(ranks), AFSIM_BINARY});
   argv_s.insert(argv_s.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& s : argv_s) argv.push_back(s.data());
-  argv.push_back(nullptr);
-  const auto out = capture / ".mpirun-output";
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&fa, 1, 2);
-  pid_t pid = -1;
-  const int rc = posix_spawn(&pid, AFSIM_TEST_MPIRUN, &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  if (rc != 0) return -1;
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
-    std::cerr << "mpirun output:\n" << read_text(out) << '\n';
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return spawn_and_wait(std::move(argv_s), capture);
 #else
   return -1;
 #endif
@@ -73,7 +81,9 @@ TEST_F(SweepCli, DesignFileRunsEveryCaseAsAfsimRunWould) {
   const auto r = afsim(with({"sweep", "--design", path("d.csv"), "--out", path("s")}, kFew));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string csv = read_text(root_ / "s" / "cases.csv");
-  EXPECT_EQ(csv.rfind("case,hr,heart.lv.E_active_mmHg_per_ml,seed,P_la_mean,P_la_sd,", 0), 0u);
+  EXPECT_EQ(
+      csv.rfind("case,hr,heart.lv.E_active_mmHg_per_ml,seed,P_la_mean[mmHg],P_la_sd[mmHg],", 0),
+      0u);
   EXPECT_TRUE(fs::exists(root_ / "s" / "cases" / "000002.json"));
   EXPECT_TRUE(fs::exists(root_ / "s" / "manifest.json"));
   EXPECT_EQ(read_text(root_ / "s" / "design.csv"),
@@ -232,6 +242,190 @@ TEST_F(SweepCli, SensitivityWritesSobolTable) {
   const std::string cases = read_text(root_ / "sa" / "cases.csv");
   EXPECT_EQ(std::count(cases.begin(), cases.end(), '\n'), 1 + 6 * 4);
   EXPECT_TRUE(fs::exists(root_ / "sa" / "sobol.md"));
+}
+
+// Issue 24, item 2: a case whose heart does not eject (every per-beat index undefined) is a
+// failed case with its message, never an ok row of NaN.
+TEST_F(SweepCli, CaseWithoutAValidBeatFails) {
+  write_text(root_ / "d.csv", "heart.lv.E_passive_mmHg_per_ml\n0.07\n14\n");
+  const auto r = afsim(with({"sweep", "--design", path("d.csv"), "--out", path("s")}, kFew));
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("1 case failed"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("case 2: "), std::string::npos) << r.err;
+  const std::string csv = read_text(root_ / "s" / "cases.csv");
+  EXPECT_EQ(csv.find("nan"), std::string::npos) << csv;
+  const auto row2 = csv.substr(csv.find("\n2,14,"));
+  EXPECT_EQ(row2.rfind("\n2,14,,,", 0), 0u) << row2;
+  EXPECT_NE(row2.find(",failed,"), std::string::npos) << row2;
+  EXPECT_NE(row2.find("eject"), std::string::npos) << row2;  // the message says what did not happen
+  EXPECT_NE(csv.find("\n1,0.07,"), std::string::npos);
+  EXPECT_NE(csv.find(",ok,\n2,14,"), std::string::npos) << csv;  // case 1 is fine
+  const std::string record = read_text(root_ / "s" / "cases" / "000002.json");
+  EXPECT_NE(record.find("\"status\": \"failed\""), std::string::npos) << record;
+}
+
+// Issue 24, item 20: the index columns of cases.csv carry their units, the catalog's.
+TEST_F(SweepCli, CasesCsvHeaderCarriesUnits) {
+  const auto r = afsim(with({"sweep", "--grid", "hr=70:80:2", "--out", path("s")}, kFew));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string csv = read_text(root_ / "s" / "cases.csv");
+  const std::string header = csv.substr(0, csv.find('\n'));
+  EXPECT_EQ(header.rfind("case,hr,P_la_mean[mmHg],P_la_sd[mmHg],P_laes_mean[mmHg],", 0), 0u)
+      << header;
+  for (const char* col : {",SV_mean[ml],SV_sd[ml],", ",EF_mean[%],", ",CO_mean[l/min],",
+                          ",TTI_min_mean[mmHg s/min],", ",SW_PVA_sd[%],status,message"})
+    EXPECT_NE(header.find(col), std::string::npos) << col << " in " << header;
+  // 1 + 1 + 2 * 29 + 2 columns, and every data row has as many cells.
+  EXPECT_EQ(std::count(header.begin(), header.end(), ','), 61);
+  const std::string row =
+      csv.substr(header.size() + 1, csv.find('\n', header.size() + 1) - header.size() - 1);
+  EXPECT_EQ(std::count(row.begin(), row.end(), ','), 61) << row;
+}
+
+// Issue 24, item 8: a generated design's error names the option the user typed, not a
+// design.csv they never wrote.
+TEST_F(SweepCli, GeneratedDesignErrorsNameTheOption) {
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"sweep", "--grid", "heart.lv.E_activ_mmHg_per_ml=2:3:3"},
+       "afsim: error: --grid 'heart.lv.E_activ_mmHg_per_ml=2:3:3': unknown key "
+       "'heart.lv.E_activ_mmHg_per_ml' (did you mean 'heart.lv.E_active_mmHg_per_ml'?)"},
+      {{"sweep", "--grid", "hr=70:80:2", "--grid", "heart.lv.E_active_mmHg_per_ml=-1:1:3"},
+       "afsim: error: --grid 'heart.lv.E_active_mmHg_per_ml=-1:1:3': case 1 (-1.0): key "
+       "'heart.lv.E_active_mmHg_per_ml' = -1 is out of range: must be >= 0 mmHg/ml"},
+      {{"sweep", "--lhs", "4", "--range", "hr=60:70", "--range", "rhythm.hr_bpm=60:70"},
+       "afsim: error: --range 'rhythm.hr_bpm=60:70': sets rhythm.hr_bpm again (as --range "
+       "'hr=60:70')"},
+      {{"sensitivity", "--range", "heart.lv.E_activ_mmHg_per_ml=2:3", "--range", "hr=60:70", "--n",
+        "2"},
+       "afsim: error: --range 'heart.lv.E_activ_mmHg_per_ml=2:3': unknown key "
+       "'heart.lv.E_activ_mmHg_per_ml' (did you mean 'heart.lv.E_active_mmHg_per_ml'?)"},
+  };
+  for (const auto& [args, message] : cases) {
+    const auto r = afsim(with(with(args, {"--out", path("o")}), kFew));
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_EQ(r.err.rfind(message, 0), 0u) << r.err;
+    EXPECT_EQ(r.err.find("design.csv"), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_FALSE(fs::exists(root_ / "o"));
+  }
+}
+
+// Issue 24, item 2: Sobol says how many runs failed, why, and which base samples that dropped.
+TEST_F(SweepCli, SensitivityWithEveryRunFailedWritesNoSobolTable) {
+  const auto r = afsim({"sensitivity", "--range", "heart.lv.E_passive_mmHg_per_ml=12:14", "--range",
+                        "hr=70:80", "--n", "2", "--bootstrap", "10", "--beats", "3", "--transient",
+                        "2", "--no-figures", "--quiet", "--out", path("sa")});
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_EQ(r.err.rfind("afsim: no Sobol indices: 8 of 8 runs failed (the first, case 1: ", 0), 0u)
+      << r.err;
+  EXPECT_NE(r.err.find("2 of the 2 base samples left out, the indices use 0 (at least 2 are "
+                       "needed)"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_FALSE(fs::exists(root_ / "sa" / "sobol.csv"));
+  EXPECT_FALSE(fs::exists(root_ / "sa" / "sobol.md"));
+  EXPECT_TRUE(fs::exists(root_ / "sa" / "cases.csv"));  // the cases stay, to look at
+}
+
+TEST_F(SweepCli, SensitivityCountsTheBaseSamplesAFailedRunDrops) {
+  // E_passive above about 1.5 mmHg/ml leaves the ventricle unable to eject: with seed 3 some
+  // points of [0.05, 3] fail and some base samples keep all their runs.
+  const auto r = afsim({"sensitivity", "--range", "heart.lv.E_passive_mmHg_per_ml=0.05:1.2",
+                        "--range", "hr=70:80", "--n", "8", "--sobol-seed", "3", "--bootstrap", "20",
+                        "--beats", "3", "--transient", "2", "--no-figures", "--out", path("sa")});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // Which runs failed, from cases.csv, and the base samples (4 runs each) they drop.
+  const std::string cases = read_text(root_ / "sa" / "cases.csv");
+  std::istringstream lines(cases);
+  std::string line;
+  std::getline(lines, line);
+  std::size_t failed = 0, first = 0;
+  std::set<std::size_t> dropped;
+  while (std::getline(lines, line)) {
+    if (line.find(",failed,") == std::string::npos) continue;
+    const std::size_t c = std::stoul(line);
+    ++failed;
+    if (!first) first = c;
+    dropped.insert((c - 1) / 4);
+  }
+  ASSERT_GT(failed, 0u) << "no run failed: choose another range or seed";
+  ASSERT_LE(dropped.size(), 6u) << "fewer than 2 base samples left: choose another seed";
+  const std::string used = std::to_string(8 - dropped.size());
+  const std::string summary = std::to_string(failed) + " of 32 runs failed (the first, case " +
+                              std::to_string(first) + ": ";
+  const std::string left_out =
+      std::to_string(dropped.size()) + " of the 8 base samples left out, the indices use " + used;
+  EXPECT_NE(r.err.find("afsim: warning: " + summary), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(left_out + " (n_used in sobol.csv)"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("32 runs (" + std::to_string(failed) + " failed, " +
+                       std::to_string(dropped.size()) + " of 8 base samples left out)"),
+            std::string::npos)
+      << r.out;
+  const std::string md = read_text(root_ / "sa" / "sobol.md");
+  EXPECT_NE(md.find("Failed runs: " + summary), std::string::npos) << md;
+  EXPECT_NE(md.find(left_out + ".\n"), std::string::npos) << md;
+  EXPECT_NE(md.find(", " + used + " base samples used"), std::string::npos) << md;
+  const std::string csv = read_text(root_ / "sa" / "sobol.csv");
+  EXPECT_NE(csv.find("\nSV,ml,heart.lv.E_passive_mmHg_per_ml,"), std::string::npos);
+  EXPECT_EQ(csv.find("nan"), std::string::npos) << csv;  // no NaN shown as an estimate
+  std::istringstream rows(csv);
+  std::getline(rows, line);
+  while (std::getline(rows, line)) EXPECT_EQ(line.substr(line.rfind(',') + 1), used) << line;
+}
+
+TEST_F(SweepCli, SensitivityRefusesAnUnknownFigureIndexBeforeRunning) {
+  const auto r = afsim({"sensitivity", "--range", "heart.lv.E_active_mmHg_per_ml=2:3", "--range",
+                        "hr=70:80", "--n", "2", "--figure", "SV,S_V", "--out", path("sa")});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_EQ(r.err.rfind("afsim: error: --figure: no index 'S_V' (the indexes: P_la, ", 0), 0u)
+      << r.err;
+  EXPECT_FALSE(fs::exists(root_ / "sa"));
+}
+
+// Issue 24, item 16: --threads takes what study and compare take.
+TEST_F(SweepCli, ThreadsCapIsTheOtherCommands) {
+  for (const char* cmd : {"sweep", "sensitivity"}) {
+    const auto r = afsim({cmd, "--threads", "300", "--out", path("o")});
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_NE(r.err.find("--threads: Value 300 not in range 1 to 256"), std::string::npos) << r.err;
+  }
+  for (const char* cmd : {"study", "compare"}) {
+    const auto r = afsim({cmd, "--threads", "300", "--out", path("o")});
+    EXPECT_NE(r.err.find("--threads: Value 300 not in range 1 to 256"), std::string::npos)
+        << cmd << ": " << r.err << " (the commands' caps differ again)";
+  }
+}
+
+// Issue 24, item 20: README's mpirun line runs on this machine (Open MPI refuses more ranks
+// than cores without --oversubscribe, and a 2-core machine is common).
+TEST_F(SweepCli, ReadmeMpirunCommandRunsHere) {
+#ifndef AFSIM_TEST_MPIRUN
+  GTEST_SKIP() << "afsim built without MPI";
+#else
+  ASSERT_EQ(afsim(with({"sweep", "--grid", "hr=70:80:2", "--out", path("lhs")}, kFew)).exit_code,
+            0);
+  const std::string readme = read_text(fs::path(AFSIM_SOURCE_DIR) / "README.md");
+  std::istringstream lines(readme);
+  std::size_t found = 0;
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("mpirun ", 0) != 0) continue;
+    ++found;
+    std::istringstream words(line);
+    std::vector<std::string> argv{AFSIM_TEST_MPIRUN};
+    std::string w;
+    words >> w;  // mpirun
+    while (words >> w) {
+      if (w == "build/afsim") w = AFSIM_BINARY;
+      if (w == "out/lhs") w = path("lhs");
+      argv.push_back(w);
+    }
+    // As root (CI containers) Open MPI also needs its consent, which no README reader needs.
+    if (::geteuid() == 0) argv.insert(argv.begin() + 1, "--allow-run-as-root");
+    EXPECT_EQ(spawn_and_wait(argv, root_), 0) << line;
+  }
+  EXPECT_EQ(found, 1u);
+#endif
 }
 
 }  // namespace

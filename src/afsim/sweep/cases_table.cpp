@@ -29,11 +29,8 @@ std::string cases_csv(const Design& d, const std::vector<CaseRecord>& records) {
   std::string s = "case";
   for (const auto& c : d.columns) s += "," + c;
   for (const auto& info : index_catalog()) {
-    s += ",";
-    s += info.key;
-    s += "_mean,";
-    s += info.key;
-    s += "_sd";
+    const std::string unit = "[" + std::string(info.unit) + "]";
+    s += "," + std::string(info.key) + "_mean" + unit + "," + std::string(info.key) + "_sd" + unit;
   }
   s += ",status,message\n";
   for (const auto& r : records) {

@@ -8,17 +8,20 @@
 #include <sstream>
 
 #include "afsim/analysis/index_catalog.hpp"
-#include "afsim/figures/gnuplot_runner.hpp"
+#include "afsim/figures/sobol_figure.hpp"
 #include "afsim/output/atomic_file.hpp"
 #include "afsim/sweep/cases_table.hpp"
 
 namespace afsim {
 
 Design sensitivity_design(const SensitivitySpec& spec) {
-  std::vector<DesignRange> ranges;
-  for (const auto& r : spec.ranges) ranges.push_back({r.key, r.lo, r.hi, 0});
   Design d;
-  for (const auto& r : spec.ranges) d.columns.push_back(r.key);
+  for (const auto& r : spec.ranges) {
+    d.columns.push_back(r.key);
+    // Messages name the option, not the design.csv that is not written yet.
+    d.column_options.push_back("--range '" + r.key + "=" + shortest_number(r.lo) + ":" +
+                               shortest_number(r.hi) + "'");
+  }
   check_design_columns(d);
   for (const auto& point : saltelli_points(spec.ranges, spec.n, spec.seed)) {
     std::vector<std::string> row;
@@ -73,6 +76,48 @@ std::vector<SensitivityRow> sensitivity_table(const SensitivitySpec& spec,
   return rows;
 }
 
+SensitivityDrops sensitivity_drops(const SensitivitySpec& spec,
+                                   const std::vector<CaseRecord>& records) {
+  const std::size_t stride = spec.ranges.size() + 2;
+  SensitivityDrops d;
+  d.runs = records.size();
+  d.base_samples = records.size() / stride;
+  std::vector<bool> dropped(d.base_samples, false);
+  for (std::size_t k = 0; k < records.size(); ++k) {
+    if (records[k].ok) continue;
+    ++d.failed_runs;
+    if (k / stride < dropped.size()) dropped[k / stride] = true;
+    if (d.first_failed_case == 0) {
+      d.first_failed_case = records[k].index + 1;
+      d.first_message = records[k].message;
+    }
+  }
+  d.base_samples_dropped =
+      static_cast<std::size_t>(std::count(dropped.begin(), dropped.end(), true));
+  return d;
+}
+
+std::string SensitivityDrops::summary() const {
+  if (failed_runs == 0) return {};
+  return std::to_string(failed_runs) + " of " + std::to_string(runs) +
+         " runs failed (the first, case " + std::to_string(first_failed_case) + ": " +
+         first_message + "): " + std::to_string(base_samples_dropped) + " of the " +
+         std::to_string(base_samples) + " base samples left out, the indices use " +
+         std::to_string(base_samples_used());
+}
+
+void check_sensitivity_figure_outputs(const std::vector<std::string>& figure_outputs) {
+  for (const auto& name : figure_outputs) {
+    bool known = false;
+    std::string list;
+    for (const auto& info : index_catalog()) {
+      known = known || info.key == name;
+      list += (list.empty() ? "" : ", ") + std::string(info.key);
+    }
+    if (!known) throw ConfigError("--figure: no index '" + name + "' (the indexes: " + list + ")");
+  }
+}
+
 namespace {
 std::string fixed(double v, int digits = 3) {
   if (!std::isfinite(v)) return "nan";
@@ -97,7 +142,8 @@ std::string sensitivity_csv(const SensitivitySpec& spec, const std::vector<Sensi
 }
 
 std::string sensitivity_markdown(const SensitivitySpec& spec,
-                                 const std::vector<SensitivityRow>& rows) {
+                                 const std::vector<SensitivityRow>& rows,
+                                 const SensitivityDrops& drops) {
   std::ostringstream os;
   const int pct = static_cast<int>(std::lround(spec.confidence * 100));
   os << "# Sobol indices\n\nFirst-order S1 (Saltelli et al. 2010) and total ST (Jansen 1999) "
@@ -106,6 +152,10 @@ std::string sensitivity_markdown(const SensitivitySpec& spec,
      << " % percentile-bootstrap intervals over " << spec.resamples << " resamples, seed "
      << spec.seed << ".\n\nParameters (uniform ranges):\n\n";
   for (const auto& r : spec.ranges) os << "- `" << r.key << "`: " << r.lo << " to " << r.hi << "\n";
+  if (drops.failed_runs == 0)
+    os << "\nEvery run succeeded: all " << spec.n << " base samples are used.\n";
+  else
+    os << "\nFailed runs: " << drops.summary() << ".\n";
   for (const auto& row : rows) {
     os << "\n## " << row.output << " (" << row.unit << "), variance " << std::setprecision(4)
        << row.indices.variance << ", " << row.indices.n_used
@@ -122,67 +172,45 @@ std::string sensitivity_markdown(const SensitivitySpec& spec,
   return os.str();
 }
 
-namespace {
-/// Short parameter label for the bar chart: the key without its first section and its unit
-/// ("heart.lv.E_active_mmHg_per_ml" -> "lv.E_active"); the keys are in the table.
-std::string short_label(const std::string& key) {
-  const auto pos = key.find('.');
-  std::string s = pos == std::string::npos ? key : key.substr(pos + 1);
-  std::size_t cut = s.size();
-  for (const char* unit : {"_mmHg", "_ml", "_per_", "_s_per"})
-    if (const auto u = s.find(unit); u != std::string::npos && u > 0) cut = std::min(cut, u);
-  return s.substr(0, cut);
-}
-}  // namespace
-
 std::string write_sensitivity_outputs(const std::filesystem::path& out, const SensitivitySpec& spec,
                                       const std::vector<SensitivityRow>& rows,
-                                      const std::vector<std::string>& figure_outputs) {
+                                      const std::vector<std::string>& figure_outputs,
+                                      const SensitivityDrops& drops) {
+  check_sensitivity_figure_outputs(figure_outputs);
   write_file_atomically(out / "sobol.csv", sensitivity_csv(spec, rows));
-  write_file_atomically(out / "sobol.md", sensitivity_markdown(spec, rows));
+  write_file_atomically(out / "sobol.md", sensitivity_markdown(spec, rows, drops));
   if (figure_outputs.empty()) return {};
-  const auto dir = out / "figures";
-  prepare_output_directory(dir);
-  std::ostringstream gp;
-  const std::size_t panels = figure_outputs.size();
-  const std::size_t cols = panels <= 2 ? panels : (panels <= 4 ? 2 : 3);
-  const std::size_t lines = (panels + cols - 1) / cols;
-  gp << "# afsim sensitivity: first-order (S1) and total (ST) Sobol indices with bootstrap "
-        "intervals\nset terminal pngcairo size "
-     << 520 * cols << "," << 500 * lines << " font 'sans,9' noenhanced\nset output 'sobol.png'\n"
-     << "set style data histogram\nset style histogram errorbars gap 1 lw 1\n"
-     << "set style fill solid 0.6 border -1\nset boxwidth 0.9\nset yrange [-0.1:1.05]\n"
-     << "set lmargin 12\nset bmargin 6\nset grid ytics\nset xtics rotate by 35 right\nset key top "
-        "right\nset datafile "
-        "separator ','\nset multiplot layout "
-     << lines << "," << cols << "\n";
+  SobolFigureInputs fig;
+  for (const auto& r : spec.ranges) fig.keys.push_back(r.key);
+  fig.labels = sobol_parameter_labels(fig.keys);
+  fig.confidence = spec.confidence;
+  std::ostringstream design;
+  design << "N = " << spec.n << " base samples (" << spec.n * (spec.ranges.size() + 2)
+         << " runs), seed " << spec.seed;
+  if (drops.failed_runs > 0)
+    design << "; " << drops.failed_runs << " runs failed, " << drops.base_samples_used()
+           << " base samples used";
+  fig.design = design.str();
   for (const auto& name : figure_outputs) {
-    const SensitivityRow* row = nullptr;
-    for (const auto& r : rows)
-      if (r.output == name) row = &r;
-    if (!row) throw ConfigError("--figure: no index '" + name + "'");
-    std::string dat = "# parameter,S1,S1_lo,S1_hi,ST,ST_lo,ST_hi\n";
+    const auto row = std::find_if(rows.begin(), rows.end(),
+                                  [&](const SensitivityRow& r) { return r.output == name; });
+    if (row == rows.end()) throw ConfigError("--figure: no index '" + name + "'");
+    SobolFigurePanel panel;
+    panel.output = row->output;
+    panel.unit = row->unit;
     for (std::size_t i = 0; i < spec.ranges.size(); ++i) {
       const auto& f = row->indices.first[i];
       const auto& t = row->indices.total[i];
-      dat += short_label(spec.ranges[i].key);
-      for (double v : {f.value, f.lo, f.hi, t.value, t.lo, t.hi}) dat += "," + shortest_number(v);
-      dat += "\n";
+      panel.bars.push_back({f.value, f.lo, f.hi, t.value, t.lo, t.hi});
     }
-    write_file_atomically(dir / ("sobol_" + name + ".dat"), dat);
-    gp << "set title '" << name << " (" << row->unit << ")'\nplot 'sobol_" << name
-       << ".dat' using 2:3:4:xtic(1) title 'S1 (first order)' lc rgb '#4477aa', '' using 5:6:7 "
-          "title 'ST (total)' lc rgb '#ee6677'\n";
+    fig.panels.push_back(std::move(panel));
   }
-  gp << "unset multiplot\n";
-  write_file_atomically(dir / "sobol.gp", gp.str());
-  const auto exe = gnuplot::find_executable();
-  if (exe.empty()) return "gnuplot not found: figures/sobol.gp written, sobol.png not rendered";
-  const auto outcome = gnuplot::run_scripts(exe, {{dir, "sobol.gp", dir / "sobol.gnuplot.log"}},
-                                            std::chrono::seconds(60));
-  if (!outcome.at(0).ok) return "gnuplot failed on figures/sobol.gp: " + outcome[0].reason;
-  std::error_code ec;
-  std::filesystem::remove(dir / "sobol.gnuplot.log", ec);
+  try {
+    render_sobol_figure(out, fig);
+  } catch (const std::runtime_error& e) {
+    return std::string(e.what()) +
+           " (figures/sobol.png not drawn; sobol.csv and sobol.md are written)";
+  }
   return {};
 }
 

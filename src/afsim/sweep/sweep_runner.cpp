@@ -75,6 +75,24 @@ CaseRecord case_record_from_json(const nlohmann::json& j) {
   }
 }
 
+std::string undefined_indexes(const RunSummary& s) {
+  std::string names;
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < kIndexCount; ++i) {
+    if (std::isfinite(s.indexes[i].mean)) continue;
+    if (count < 4) names += (count ? ", " : "") + std::string(index_catalog()[i].key);
+    ++count;
+  }
+  if (count == 0) return {};
+  if (count > 4) names += ", ...";
+  const bool none_complete = s.incomplete_beats >= s.beats;
+  return std::string(none_complete ? "no collected beat ejected: " : "no valid result: ") +
+         std::to_string(count) + " of the " + std::to_string(kIndexCount) +
+         " indexes have no value (" + names + "); " + std::to_string(s.incomplete_beats) +
+         " of the " + std::to_string(s.beats) +
+         " collected beats lack an end-systole or an end-diastole";
+}
+
 std::string case_name(std::size_t index) {
   std::string s = std::to_string(index + 1);
   if (s.size() < 6) s.insert(0, 6 - s.size(), '0');
@@ -155,6 +173,8 @@ std::optional<CaseRecord> run_sweep_case(const SweepPlan& plan, std::size_t inde
     opt.cancel = cancel;
     if (beats) opt.on_beat = [&beats](const BeatRecord& b) { beats->write(b); };
     const RunSummary s = run_simulation(p, opt);
+    if (const std::string why = undefined_indexes(s); !why.empty())
+      throw SolverError(why);  // no valid beat: a failed case, its NaN never reaches cases.csv
     if (beats) beats->commit();
     r.ok = true;
     r.indexes = s.indexes;

@@ -3,7 +3,9 @@
 //
 // Each case runs as `afsim run` would: run_simulation with its own parameters (the case's seed,
 // random stream 0). An exception other than an interruption (a solver failure, ...) makes the
-// case "failed" with its message, and the sweep goes on. Every finished case is committed at
+// case "failed" with its message, and the sweep goes on; so does a run that returns a summary
+// with an index without a value (no collected beat ejected: undefined_indexes), so that no NaN
+// reaches cases.csv or the Sobol table as an "ok" result. Every finished case is committed at
 // once to OUT/cases/<case>.json (atomic rename: it exists complete or not at all), so a sweep
 // killed at any moment (SIGKILL included) loses only the cases that were running. Resume runs
 // the cases that have no record, or whose record's inputs or parameter fingerprint differ.
@@ -44,6 +46,10 @@ struct CaseRecord {
 /// The record as JSON (non-finite numbers as null) and back (std::runtime_error if malformed).
 nlohmann::json case_record_to_json(const CaseRecord& r);
 CaseRecord case_record_from_json(const nlohmann::json& j);
+
+/// Why a run's summary is no result ("" when every index mean is finite): the indexes without a
+/// value and how many collected beats were incomplete. A case with such a summary fails.
+std::string undefined_indexes(const RunSummary& s);
 
 /// 1-based case number with 6 digits: "000001".
 std::string case_name(std::size_t index);
