@@ -13,7 +13,7 @@
 namespace afsim::app {
 
 /// Caps shared by every command that has the option.
-inline constexpr int kMaxThreads = 1024;
+inline constexpr int kMaxThreads = 256;  // as the sweep, sensitivity and Python
 inline constexpr std::int64_t kMaxTraceBeats = 100000;
 
 /// A number as the help shows it (shortest form: 20, 0.1, 1e-06).

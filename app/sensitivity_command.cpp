@@ -18,6 +18,7 @@
 #include "command_guard.hpp"
 #include "commands.hpp"
 #include "model_options.hpp"
+#include "option_checks.hpp"
 
 namespace afsim::app {
 
@@ -172,7 +173,7 @@ Command add_sensitivity_command(CLI::App& app) {
   auto* threads = cmd->add_option("--threads", st->threads,
                                   "Runs in parallel (default: all cores; under mpirun: per "
                                   "rank, default 1)")
-                      ->check(CLI::Range(1, 256));
+                      ->check(whole_number_in(1, kMaxThreads));
   cmd->add_flag("--quiet", st->quiet, "No summary");
   return {cmd, [st, threads] {
             st->threads_given = threads->count() > 0;

@@ -19,6 +19,7 @@
 #include "command_guard.hpp"
 #include "commands.hpp"
 #include "model_options.hpp"
+#include "option_checks.hpp"
 
 namespace afsim::app {
 
@@ -223,7 +224,7 @@ Command add_sweep_command(CLI::App& app) {
   auto* threads = cmd->add_option("--threads", st->threads,
                                   "Cases run in parallel (default: all cores; under mpirun: "
                                   "per rank, default 1)")
-                      ->check(CLI::Range(1, 256));
+                      ->check(whole_number_in(1, kMaxThreads));
   cmd->add_flag("--keep-beats", st->keep_beats, "Also write cases/<case>.beats.csv per case");
   cmd->add_flag("--quiet", st->quiet, "No progress bar and no summary line");
   return {cmd, [st, threads] {

@@ -257,7 +257,8 @@ TEST_F(SweepCli, CaseWithoutAValidBeatFails) {
   const auto row2 = csv.substr(csv.find("\n2,14,"));
   EXPECT_EQ(row2.rfind("\n2,14,,,", 0), 0u) << row2;
   EXPECT_NE(row2.find(",failed,"), std::string::npos) << row2;
-  EXPECT_NE(row2.find("eject"), std::string::npos) << row2;  // the message says what did not happen
+  // The message says what did not happen.
+  EXPECT_NE(row2.find("no collected beat is complete"), std::string::npos) << row2;
   EXPECT_NE(csv.find("\n1,0.07,"), std::string::npos);
   EXPECT_NE(csv.find(",ok,\n2,14,"), std::string::npos) << csv;  // case 1 is fine
   const std::string record = read_text(root_ / "s" / "cases" / "000002.json");
@@ -388,11 +389,11 @@ TEST_F(SweepCli, ThreadsCapIsTheOtherCommands) {
   for (const char* cmd : {"sweep", "sensitivity"}) {
     const auto r = afsim({cmd, "--threads", "300", "--out", path("o")});
     EXPECT_EQ(r.exit_code, 2) << r.err;
-    EXPECT_NE(r.err.find("--threads: Value 300 not in range 1 to 256"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("--threads: must be a whole number from 1 to 256, got 300"), std::string::npos) << r.err;
   }
   for (const char* cmd : {"study", "compare"}) {
     const auto r = afsim({cmd, "--threads", "300", "--out", path("o")});
-    EXPECT_NE(r.err.find("--threads: Value 300 not in range 1 to 256"), std::string::npos)
+    EXPECT_NE(r.err.find("--threads: must be a whole number from 1 to 256, got 300"), std::string::npos)
         << cmd << ": " << r.err << " (the commands' caps differ again)";
   }
 }
