@@ -389,11 +389,14 @@ TEST_F(SweepCli, ThreadsCapIsTheOtherCommands) {
   for (const char* cmd : {"sweep", "sensitivity"}) {
     const auto r = afsim({cmd, "--threads", "300", "--out", path("o")});
     EXPECT_EQ(r.exit_code, 2) << r.err;
-    EXPECT_NE(r.err.find("--threads: must be a whole number from 1 to 256, got 300"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("--threads: must be a whole number from 1 to 256, got 300"),
+              std::string::npos)
+        << r.err;
   }
   for (const char* cmd : {"study", "compare"}) {
     const auto r = afsim({cmd, "--threads", "300", "--out", path("o")});
-    EXPECT_NE(r.err.find("--threads: must be a whole number from 1 to 256, got 300"), std::string::npos)
+    EXPECT_NE(r.err.find("--threads: must be a whole number from 1 to 256, got 300"),
+              std::string::npos)
         << cmd << ": " << r.err << " (the commands' caps differ again)";
   }
 }
