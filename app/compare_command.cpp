@@ -33,14 +33,15 @@ constexpr const char* kPrintedKeys[] = {"SV", "EF", "CO", "P_sas", "SW", "SW_PVA
 
 void print_comparison(const ComparisonResult& r, int threads, const std::filesystem::path& dir) {
   const auto& t = r.table;
-  std::cout << "afsim compare: " << t.heart_rates_bpm.size() << " heart rates x AF and NSR x "
-            << r.af.runs.front().params.simulation.beats << " beats in " << std::fixed
-            << std::setprecision(1) << r.wall_seconds << " s (" << threads << " threads) -> "
-            << dir.string() << "\n";
+  const std::size_t rates = t.heart_rates_bpm.size();
+  std::cout << "afsim compare: " << rates << (rates == 1 ? " heart rate" : " heart rates")
+            << " x AF and NSR x " << r.af.runs.front().params.simulation.beats << " beats in "
+            << std::fixed << std::setprecision(1) << r.wall_seconds << " s (" << threads
+            << " threads) -> " << dir.string() << "\n";
   std::cout.unsetf(std::ios::fixed);
   std::cout << "  " << std::left << std::setw(8) << "index" << std::setw(9) << "unit" << std::right;
   for (double hr : t.heart_rates_bpm)
-    std::cout << std::setw(24) << (std::to_string(std::lround(hr)) + " bpm AF / NSR");
+    std::cout << std::setw(24) << (heart_rate_dir_name(hr).substr(3) + " bpm AF / NSR");
   std::cout << '\n';
   for (const char* key : kPrintedKeys) {
     const ComparisonRow* row = t.find(key);

@@ -55,7 +55,10 @@ void ModelOptions::add_to(CLI::App* cmd, bool with_hr, bool with_rhythm, bool wi
                         ->check(whole_number_in(1, 100000000));
   cmd->add_option("--transient", shortcuts.transient, "Beats simulated and discarded first")
       ->check(whole_number_in(0, 1000000));
-  cmd->add_option("--seed", shortcuts.seed, "Seed of the random RR stream")->check(seed_number());
+  cmd->add_option("--seed", shortcuts.seed,
+                  "Seed of the random RR intervals (afsim study and compare draw each rate from "
+                  "its own stream of the seed; afsim run --study-stream draws from the study's)")
+      ->check(seed_number());
   if (!with_rr_file) return;
   // A recorded rhythm fixes the rhythm, its rate and the beat count (README.md, "Recorded RR
   // series"), so --rhythm, --hr and --beats cannot go with it.

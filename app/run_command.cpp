@@ -15,6 +15,7 @@
 #include "afsim/output/output_directory.hpp"
 #include "afsim/output/run_output.hpp"
 #include "afsim/simulation/run.hpp"
+#include "afsim/study/rate_study.hpp"
 #include "command_guard.hpp"
 #include "commands.hpp"
 #include "model_options.hpp"
@@ -28,7 +29,8 @@ namespace {
 void print_summary(const RunSummary& s, const Parameters& p) {
   std::cout << "afsim run: " << p.name << ", " << to_string(p.rhythm.kind) << " at "
             << p.rhythm.hr_bpm << " bpm, " << s.beats << " beats after " << s.transient_beats
-            << " transient, seed " << p.simulation.seed << ", " << std::fixed
+            << " transient, seed " << p.simulation.seed << " (stream " << s.stream_id
+            << (s.stream_id != 0 ? ", as afsim study at this rate" : "") << "), " << std::fixed
             << std::setprecision(2) << s.wall_seconds << " s\n";
   if (p.rhythm.recorded) {
     const RrSeriesStatistics& st = p.rhythm.recorded->statistics;
@@ -57,6 +59,7 @@ struct RunCommand {
   bool quiet = false;
   bool figures = false;
   bool force = false;
+  bool study_stream = false;
 
   int execute() {
     const Parameters p = model.resolve();
@@ -82,6 +85,7 @@ struct RunCommand {
       opt.trace_beats = traced;
       opt.trace_dt_s = trace_dt_s;
       opt.on_beat = [&beats](const BeatRecord& r) { beats.write(r); };
+      if (study_stream) opt.stream_id = heart_rate_stream_id(p.rhythm.hr_bpm);
       ProgressDisplay display("run", heart_rate_labels({p.rhythm.hr_bpm}), p.simulation.beats,
                               !quiet && ::isatty(2));
       opt.on_progress = [&display](std::int64_t done, std::int64_t) { display.update(0, done); };
@@ -126,6 +130,9 @@ Command add_run_command(CLI::App& app) {
       ->check(number_in(1e-6, 0.1, "s"));
   cmd->add_flag("--quiet", state->quiet,
                 "Print only errors and warnings (no progress, no summary)");
+  cmd->add_flag("--study-stream", state->study_stream,
+                "Draw the RR intervals from the stream afsim study uses at this rate (round(1000 "
+                "hr) of the seed), so the run reproduces the study's hr_<rate>/beats.csv");
   cmd->add_flag("--force", state->force,
                 "Replace the outputs of another afsim command (study, compare, sweep) in --out");
   cmd->add_flag("--figures", state->figures,

@@ -90,9 +90,10 @@ struct StudyCommand {
       const FidelityReport f = compare_with_reference(r.table, reference_table1());
       write_study_outputs(dir, base, r, threads, f);
       if (!quiet)
-        std::cout << "afsim study: " << hrs.size() << " heart rates x " << base.simulation.beats
-                  << " beats in " << std::fixed << std::setprecision(1) << r.wall_seconds << " s ("
-                  << threads << " threads) -> " << dir.string() << "\n"
+        std::cout << "afsim study: " << hrs.size()
+                  << (hrs.size() == 1 ? " heart rate" : " heart rates") << " x "
+                  << base.simulation.beats << " beats in " << std::fixed << std::setprecision(1)
+                  << r.wall_seconds << " s (" << threads << " threads) -> " << dir.string() << "\n"
                   << "fidelity vs Anselmino et al. 2015: " << f.summary_line() << '\n';
     } catch (...) {
       remove_empty_run_directories(dir, hrs);

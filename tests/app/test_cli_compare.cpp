@@ -126,6 +126,14 @@ TEST_F(CliCompare, RecordedSeriesBesideSinusRhythmAtItsMeanRate) {
   const auto nsr = nlohmann::json::parse(read_text(cmp / "nsr" / "hr_75.7544" / "summary.json"));
   EXPECT_EQ(nsr["parameters"]["rhythm"]["kind"], "nsr");
   EXPECT_EQ(nsr["beats"], 300);
+  // Printed as the files name it, for one rate.
+  const RunResult printed = run_afsim({"compare", "--rr-file", file, "--transient", "2",
+                                       "--no-figures", "--out", (root_ / "p").string()},
+                                      root_);
+  ASSERT_EQ(printed.exit_code, 0) << printed.err;
+  EXPECT_NE(printed.out.find("afsim compare: 1 heart rate x AF and NSR"), std::string::npos)
+      << printed.out;
+  EXPECT_NE(printed.out.find("75.7544 bpm AF / NSR"), std::string::npos) << printed.out;
   const RunResult r = run_afsim(
       {"compare", "--rr-file", file, "--hr", "70", "--out", (root_ / "x").string()}, root_);
   EXPECT_EQ(r.exit_code, 2) << r.err;

@@ -171,6 +171,21 @@ TEST_F(ComparisonFiguresTest, ShortTracesShortenTheWindowAndNoTraceHrMeansNoSeri
   expect_rendered(fig(), "compare_indexes_vs_hr");
 }
 
+// One heart rate (a single --hr, or a recorded series beside NSR at its mean rate): no
+// index-versus-rate panels, which would have one point and no axis; the P_lv series remains.
+TEST_F(ComparisonFiguresTest, OneHeartRateDrawsTheSeriesOnly) {
+  if (!has_gnuplot()) GTEST_SKIP() << "gnuplot is not installed";
+  hrs_ = {75};
+  table_ = make_table(hrs_);
+  render_comparison_figures(root_, inputs());
+  expect_rendered(fig(), "compare_lv_pressure_series");
+  EXPECT_EQ(entries(fig()).size(), 4u) << "png, svg, gp, dat of the series only";
+  EXPECT_FALSE(fs::exists(fig() / "compare_indexes_vs_hr.png"));
+  fs::remove_all(fig());
+  render_comparison_figures(root_, inputs(0));
+  EXPECT_FALSE(fs::exists(fig())) << "nothing to draw: no figures/";
+}
+
 TEST_F(ComparisonFiguresTest, MissingInputsNameTheFigureAndLeaveNoFigures) {
   if (!has_gnuplot()) GTEST_SKIP() << "gnuplot is not installed";
   fs::remove(root_ / "nsr" / "hr_75" / "trace.csv");

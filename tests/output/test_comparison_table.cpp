@@ -50,8 +50,8 @@ TEST(ComparisonTable, MarkdownHasOneTablePerHeartRate) {
   const std::string md = format_comparison_md(sample(), {});
   EXPECT_NE(md.find("## 50 bpm"), std::string::npos);
   EXPECT_NE(md.find("## 72.5 bpm"), std::string::npos);
-  EXPECT_NE(md.find("| SV | ml | 77.2 +- 4.4 | 84.5 +- 1.2 | -8.6 |"), std::string::npos) << md;
-  EXPECT_NE(md.find("| EF | % | 53.6 +- 2 | 0 +- 0.4 | n/a |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| SV | ml | 77.20 ± 4.40 | 84.50 ± 1.20 | -8.6 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| EF | % | 53.60 ± 2.00 | 0.00 ± 0.40 | n/a |"), std::string::npos) << md;
 }
 
 TEST(ComparisonTable, BadInputNamesTheLine) {

@@ -191,6 +191,37 @@ TEST(StudyCommand, Table1BytesIdenticalForOneAndTwoThreads) {
   std::filesystem::remove_all(dir);
 }
 
+/// The data rows of a beats.csv (its # provenance lines dropped).
+std::string data_rows(const std::string& csv) {
+  std::istringstream in(csv);
+  std::string line, out;
+  while (std::getline(in, line))
+    if (!line.starts_with("#")) out += line + '\n';
+  return out;
+}
+
+// afsim run with the printed seed draws stream 0; with --study-stream the stream afsim study
+// draws at that rate, so it reproduces the study's column beat for beat.
+TEST(StudyCommand, RunWithStudyStreamReproducesTheStudysRate) {
+  const auto dir = std::filesystem::path(testing::TempDir()) / "afsim-study-stream";
+  std::filesystem::remove_all(dir);
+  const std::string common = " --beats 12 --transient 4 --seed 11 --quiet ";
+  ASSERT_EQ(run(" study --hr 70,90 --no-figures --trace-beats 0" + common + "--out " +
+                (dir / "study").string()),
+            0);
+  ASSERT_EQ(run(" run --hr 70 --study-stream" + common + "--out " + (dir / "same").string()), 0);
+  ASSERT_EQ(run(" run --hr 70" + common + "--out " + (dir / "plain").string()), 0);
+  const std::string study = data_rows(slurp(dir / "study" / "hr_70" / "beats.csv"));
+  EXPECT_FALSE(study.empty());
+  EXPECT_EQ(data_rows(slurp(dir / "same" / "beats.csv")), study);
+  EXPECT_NE(data_rows(slurp(dir / "plain" / "beats.csv")), study);
+  EXPECT_NE(slurp(dir / "same" / "summary.json").find("\"random_stream\": 70000"),
+            std::string::npos);
+  EXPECT_NE(slurp(dir / "study" / "table1.csv").find("stream=round(1000 hr_bpm)"),
+            std::string::npos);
+  std::filesystem::remove_all(dir);
+}
+
 TEST(StudyCommand, FailingHeartRateLeavesNoTable) {
   const auto dir = std::filesystem::path(testing::TempDir()) / "afsim-study-fail";
   std::filesystem::remove_all(dir);

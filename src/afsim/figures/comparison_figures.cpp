@@ -299,13 +299,18 @@ void render_comparison_figures(const fs::path& compare_dir, const ComparisonFigu
   if (in.hr_bpm.empty()) throw std::runtime_error("figures: the comparison has no heart rates");
   if (!in.table) throw std::runtime_error("figures: no comparison table (inputs.table is null)");
   std::vector<FigureJob> jobs;
-  add_figure(jobs, "compare_indexes_vs_hr", [&] { return make_indexes_vs_hr(in); });
-  for (std::size_t i = 0; i < kPanels.size(); ++i)
-    add_figure(jobs, kPanels[i].file,
-               [&, i] { return make_panel(in, kPanels[i], static_cast<char>('a' + i)); });
+  // Indexes versus heart rate need two rates at least: one rate is a point, not a curve (its
+  // numbers are compare.csv's).
+  if (in.hr_bpm.size() >= 2) {
+    add_figure(jobs, "compare_indexes_vs_hr", [&] { return make_indexes_vs_hr(in); });
+    for (std::size_t i = 0; i < kPanels.size(); ++i)
+      add_figure(jobs, kPanels[i].file,
+                 [&, i] { return make_panel(in, kPanels[i], static_cast<char>('a' + i)); });
+  }
   if (in.trace_hr_bpm > 0)
     add_figure(jobs, "compare_lv_pressure_series",
                [&] { return make_lv_pressure_series(compare_dir, in); });
+  if (jobs.empty()) return;
   render_figure_set(compare_dir, "figures", std::move(jobs));
 }
 

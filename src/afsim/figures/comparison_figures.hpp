@@ -40,11 +40,12 @@ struct ComparisonFigureInputs {
   double trace_hr_bpm = 0;                 ///< heart rate of the P_lv series; <= 0: none
 };
 
-/// Renders every figure above into compare_dir/figures. Throws std::runtime_error: "gnuplot
-/// not found: ...", "figures: ..." for missing inputs (no heart rates, no table), or
-/// "figure <name>: <reason>" (a heart rate or an index missing from the table, a trace.csv not
-/// found or malformed, a gnuplot failure); on failure no figures/ directory is created and an
-/// existing one is left as it was.
+/// Renders every figure above into compare_dir/figures (with one heart rate only the P_lv
+/// series: no index-versus-rate panels; nothing, and no figures/, without a trace either). Throws
+/// std::runtime_error: "gnuplot not found: ...", "figures: ..." for missing inputs (no heart rates,
+/// no table), or "figure <name>: <reason>" (a heart rate or an index missing from the table, a
+/// trace.csv not found or malformed, a gnuplot failure); on failure no figures/ directory is
+/// created and an existing one is left as it was.
 void render_comparison_figures(const std::filesystem::path& compare_dir,
                                const ComparisonFigureInputs& in);
 

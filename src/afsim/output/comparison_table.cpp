@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "afsim/output/csv_cells.hpp"
+#include "afsim/output/paper_number.hpp"
 
 namespace afsim {
 
@@ -53,7 +54,7 @@ std::string format_comparison_md(const ComparisonTable& t,
                                  const std::vector<std::string>& comments) {
   std::ostringstream os;
   for (const auto& c : comments) os << "<!-- " << c << " -->\n";
-  os << "# AF beside sinus rhythm (mean +- SD; diff = (AF - NSR) / |NSR|)\n";
+  os << "# AF beside sinus rhythm (mean ± SD; diff = (AF - NSR) / |NSR|)\n";
   for (std::size_t h = 0; h < t.heart_rates_bpm.size(); ++h) {
     os << "\n## " << format_number(t.heart_rates_bpm[h]) << " bpm\n\n"
        << "| index | unit | AF | NSR | diff % |\n|---|---|---|---|---|\n";
@@ -64,9 +65,9 @@ std::string format_comparison_md(const ComparisonTable& t,
         diff << std::showpos << std::fixed << std::setprecision(1) << c.diff_pct;
       else
         diff << "n/a";
-      os << "| " << r.key << " | " << r.unit << " | " << format_number(c.af_mean) << " +- "
-         << format_number(c.af_sd) << " | " << format_number(c.nsr_mean) << " +- "
-         << format_number(c.nsr_sd) << " | " << diff.str() << " |\n";
+      os << "| " << r.key << " | " << r.unit << " | " << paper_number(c.af_mean) << " ± "
+         << paper_number(c.af_sd) << " | " << paper_number(c.nsr_mean) << " ± "
+         << paper_number(c.nsr_sd) << " | " << diff.str() << " |\n";
     }
   }
   return os.str();

@@ -92,6 +92,7 @@ nlohmann::json summary_to_json(const RunSummary& s, const Parameters& p) {
   j["version"] = kVersion;
   j["preset"] = p.name;
   j["seed"] = p.simulation.seed;
+  j["random_stream"] = s.stream_id;
   j["rhythm"] = to_string(p.rhythm.kind);
   j["hr_bpm"] = p.rhythm.hr_bpm;
   j["beats"] = s.beats;

@@ -31,6 +31,7 @@ RunSummary run_simulation(const Parameters& p, const RunOptions& opt) {
 
   RunSummary out;
   out.transient_beats = p.simulation.transient_beats;
+  out.stream_id = opt.stream_id;
   out.beats = p.simulation.beats;
   out.volume_initial_ml = integ.circulation().total_volume_ml(integ.state().data());
   if (opt.on_simulated_beat) opt.on_simulated_beat(0, out.volume_initial_ml);

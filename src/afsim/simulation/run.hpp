@@ -69,7 +69,8 @@ struct RunSummary {
   double collected_time_s = 0;
   double volume_initial_ml = 0, volume_final_ml = 0, volume_max_drift_ml = 0;
   SolverStatistics solver;
-  std::string solver_method;  ///< the method that integrated the run, as the stepper names it
+  std::string solver_method;    ///< the method that integrated the run, as the stepper names it
+  std::uint64_t stream_id = 0;  ///< the random stream of the seed the RR intervals came from
   double wall_seconds = 0;
 };
 

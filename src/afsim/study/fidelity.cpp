@@ -4,22 +4,14 @@
 #include <iomanip>
 #include <sstream>
 
+#include "afsim/output/paper_number.hpp"
+
 namespace afsim {
 
 namespace {
 int sign_of(double x) { return x > 0 ? 1 : (x < 0 ? -1 : 0); }
 
 double pct(double ours, double ref) { return (ours - ref) / std::fabs(ref) * 100.0; }
-
-/// The paper's style: 4 significant digits, at most 2 decimals (e.g. 9.81, 101.4, 5598).
-std::string paper_number(double v) {
-  if (!std::isfinite(v)) return "n/a";
-  std::ostringstream os;
-  const double a = std::fabs(v);
-  int decimals = a >= 1000 ? 0 : a >= 100 ? 1 : 2;
-  os << std::fixed << std::setprecision(decimals) << v;
-  return os.str();
-}
 
 std::string signed_pct(double v, int decimals = 1) {
   if (!std::isfinite(v)) return "n/a";

@@ -12,7 +12,8 @@ std::string study_provenance(const std::string& command, const Parameters& base)
   std::ostringstream prov;
   prov << "afsim " << kVersion << ' ' << command << ": preset=" << base.name
        << " rhythm=" << to_string(base.rhythm.kind) << " beats=" << base.simulation.beats
-       << " transient=" << base.simulation.transient_beats << " seed=" << base.simulation.seed;
+       << " transient=" << base.simulation.transient_beats << " seed=" << base.simulation.seed
+       << " stream=round(1000 hr_bpm) (afsim run --study-stream)";
   return prov.str();
 }
 
