@@ -14,11 +14,11 @@
 # stiff-lv  SV in AF vs sinus rhythm:  75 bpm -11.4 %
 #
 # Run:  examples/compare-af-nsr.sh results/compare-af-nsr
-# Environment: AFSIM (the binary, default build/afsim), BEATS (default 2000), HRS (default
-# 60,75,90,110).
+# Environment: AFSIM (the binary; default build/afsim of this checkout, found from any working
+# directory), BEATS (default 2000), HRS (default 60,75,90,110).
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
-AFSIM=${AFSIM:-build/afsim}
+AFSIM=${AFSIM:-$here/../build/afsim}
 BEATS=${BEATS:-2000}
 HRS=${HRS:-60,75,90,110}
 OUT=${1:-results/compare-af-nsr}

@@ -190,6 +190,11 @@ TEST_F(CliOutputs, BeatsCsvHasProvenanceHeaderAndNumericRows) {
   for (const auto& [key, unit] : reference_indexes()) expected.push_back(key);
   ASSERT_EQ(expected.size(), 4u + 29u);
   EXPECT_EQ(csv.header, expected);
+  // The units of the columns, in their order, on the comment line right above the header.
+  std::vector<std::string> units{"1", "s", "s", "bpm"};
+  for (const auto& [key, unit] : reference_indexes()) units.push_back(unit);
+  ASSERT_EQ(csv.comments.back().rfind("# units: ", 0), 0u) << csv.comments.back();
+  EXPECT_EQ(split(csv.comments.back().substr(9), ','), units);
 
   ASSERT_EQ(csv.rows.size(), 30u);
   const auto beat = column(csv, "beat"), onset = column(csv, "onset_s"), rr = column(csv, "RR_s"),

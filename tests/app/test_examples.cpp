@@ -132,6 +132,16 @@ TEST_F(Examples, AfCostsTheStiffVentricleMoreStrokeVolume) {
             std::string::npos);
 }
 
+// From any working directory, the script finds the binary of its own checkout (build/afsim).
+TEST_F(Examples, CompareScriptRunsFromOutsideTheProjectRoot) {
+  const fs::path default_binary = kExamples.parent_path() / "build" / "afsim";
+  if (!fs::exists(default_binary)) GTEST_SKIP() << "no " << default_binary << " (make build)";
+  const std::string cmd = "cd '" + root_.string() + "' && env -u AFSIM BEATS=5 HRS=75 '" +
+                          (kExamples / "compare-af-nsr.sh").string() + "' out > script.out 2>&1";
+  EXPECT_EQ(std::system(cmd.c_str()), 0) << read_text(root_ / "script.out");
+  EXPECT_TRUE(fs::exists(root_ / "out" / "stiff-lv" / "compare.csv"));
+}
+
 TEST_F(Examples, RecordedSampleIsPlayedBackIntervalForInterval) {
   const fs::path out = root_ / "rr";
   const RunResult r = run_afsim({"run", "--rr-file", (kExamples / "rr-af-sample.txt").string(),

@@ -116,6 +116,7 @@ TEST_F(RunFiguresTest, RendersThreeFiguresWithTheBeatsOfTheInputs) {
     for (const auto& r : rows) EXPECT_DOUBLE_EQ(r[2], static_cast<double>(b + 1)) << "beat";
   }
   const std::string pv = read_text(fig() / "pv_loops.gp");
+  EXPECT_EQ(pv.rfind("# pv_loops.gp: left ventricular pressure-volume loops", 0), 0u) << pv;
   // Each loop is keyed by the interval that filled it, the RR before it (beat 3's is beat
   // 2's, 0.65 s), not by its own (0.9 s); the first beat's is not in beats.csv.
   EXPECT_NE(pv.find("title 'beat 3, preceding RR 0.65 s'"), std::string::npos) << pv;

@@ -160,8 +160,8 @@ FigureJob make_pv_loops(const fs::path& run_dir, const Parameters& p, const Beat
            "4 '#fde725')\n";
     plot << "plot " << gp_string(file) << " using 1:2:3 with lines lc palette lw 1.5 notitle";
   }
-  job.script = gnuplot::single_plot_script(job.name, "LV " + what, {file}, {}, set.str(),
-                                           plot.str(), kCredit);
+  job.script =
+      gnuplot::single_plot_script(job.name, what, {file}, {}, set.str(), plot.str(), kCredit);
   return job;
 }
 

@@ -133,7 +133,11 @@ BeatsCsvWriter::BeatsCsvWriter(const std::filesystem::path& path, const Paramete
     : file_(path) {
   auto& os = file_.stream();
   os.precision(10);
-  os << csv_provenance(p) << "beat,onset_s,RR_s,HR_bpm";
+  // The unit of every column, comma-separated in the header's order, in a comment line that
+  // readers skip with the provenance (the column names stay the catalogue's keys).
+  os << csv_provenance(p) << "# units: 1,s,s,bpm";
+  for (const auto& info : index_catalog()) os << ',' << info.unit;
+  os << "\nbeat,onset_s,RR_s,HR_bpm";
   for (const auto& info : index_catalog()) os << ',' << info.key;
   os << '\n';
 }
