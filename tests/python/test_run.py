@@ -140,3 +140,22 @@ def test_presets_params_and_toml_equal_the_cli(afsim_cli):
     p = afsim.params(preset="nsr", hr=90)
     assert p["name"] == "nsr" and p["rhythm"]["kind"] == "nsr" and p["rhythm"]["hr_bpm"] == 90.0
     assert "heart.lv.V0_ml" in afsim.parameter_keys()
+
+
+def test_a_rhythm_brings_its_atria():
+    # rhythm="nsr" over the AF preset is the nsr preset; "af" over nsr is the AF preset
+    # (docs/model.md section 7.2a), unless the atria are set with it.
+    nsr = afsim.run(rhythm="nsr", beats=5, transient=2, seed=3)
+    preset = afsim.run(preset="nsr", beats=5, transient=2, seed=3)
+    assert nsr.parameters["activation"]["atria_active"] is True
+    assert nsr.beats.equals(preset.beats)
+    af = afsim.run(preset="nsr", rhythm="af", beats=5, transient=2, seed=3)
+    assert af.parameters["activation"]["atria_active"] is False
+    assert af.beats.equals(afsim.run(beats=5, transient=2, seed=3).beats)
+    kept = afsim.run(rhythm="nsr", set={"activation.atria_active": False}, beats=5, transient=2)
+    assert kept.parameters["activation"]["atria_active"] is False
+
+
+def test_a_heart_that_does_not_beat_is_a_simulation_error():
+    with pytest.raises(afsim.SimulationError, match="no collected beat is complete"):
+        afsim.run(set={"heart.lv.E_passive_mmHg_per_ml": 14}, beats=10, transient=2)
