@@ -35,6 +35,8 @@ int main(int argc, char** argv) {
       "sinus rhythm (reimplementation of Anselmino et al. 2015, PLoS ONE 10(3): e0119868)"};
   app.set_version_flag("--version", std::string("afsim ") + afsim::kVersion);
   app.require_subcommand(0, 1);
+  // Every option shows its default in --help (subcommands inherit the option defaults).
+  app.option_defaults()->always_capture_default();
   app.footer(
       "Exit codes: 0 ok, 1 simulation failure, 2 usage or input error, 130 interrupted.\n"
       "Run 'afsim <command> --help' for the options of a command.");

@@ -39,24 +39,33 @@ void ModelOptions::add_to(CLI::App* cmd, bool with_hr, bool with_rhythm, bool wi
                   "Override one key, e.g. --set heart.lv.E_active_mmHg_per_ml=2.5 (repeatable)");
   CLI::Option* rhythm_opt = nullptr;
   if (with_rhythm)
-    rhythm_opt = cmd->add_option("--rhythm", shortcuts.rhythm,
-                                 "RR law, and the atria with it: af makes the atria passive, nsr "
-                                 "active (unless --set activation.atria_active=...); fixed and "
-                                 "recorded keep the preset's. " +
-                                     rhythm_help(with_rr_file))
-                     ->check(CLI::IsMember(rhythm_names(with_rr_file)));
+    rhythm_opt =
+        cmd->add_option(
+               "--rhythm", shortcuts.rhythm,
+               std::string(
+                   "RR law, and the atria with it: af makes the atria passive, nsr active ") +
+                   "(unless --set activation.atria_active=...); " +
+                   (with_rr_file ? "fixed and recorded keep" : "fixed keeps") + " the preset's. " +
+                   rhythm_help(with_rr_file))
+            ->check(CLI::IsMember(rhythm_names(with_rr_file)));
   CLI::Option* hr_opt = nullptr;
   if (with_hr)
     hr_opt = cmd->add_option("--hr", shortcuts.hr_bpm,
-                             "Mean heart rate [bpm] (AF's default RR law at cv 0.24: 49.4-160.8; "
+                             "Mean heart rate [bpm] (default: the preset's rhythm.hr_bpm; AF's "
+                             "default RR law at cv 0.24: 49.4-160.8; "
                              "rhythm.af_law = \"exponential_share\" exists at every rate)")
                  ->check(number_in(20.0, 250.0, "bpm"));
-  auto* beats_opt = cmd->add_option("--beats", shortcuts.beats, "Beats collected into statistics")
-                        ->check(whole_number_in(1, 100000000));
-  cmd->add_option("--transient", shortcuts.transient, "Beats simulated and discarded first")
+  auto* beats_opt =
+      cmd->add_option("--beats", shortcuts.beats,
+                      "Beats collected into statistics (default: the preset's simulation.beats)")
+          ->check(whole_number_in(1, 100000000));
+  cmd->add_option(
+         "--transient", shortcuts.transient,
+         "Beats simulated and discarded first (default: the preset's simulation.transient_beats)")
       ->check(whole_number_in(0, 1000000));
   cmd->add_option("--seed", shortcuts.seed,
-                  "Seed of the random RR intervals (afsim study and compare draw each rate from "
+                  "Seed of the random RR intervals (default: the preset's simulation.seed; afsim "
+                  "study and compare draw each rate from "
                   "its own stream of the seed; afsim run --study-stream draws from the study's)")
       ->check(seed_number());
   if (!with_rr_file) return;

@@ -356,6 +356,17 @@ TEST_F(CliOutputs, HelpMentionsCommandsAndEveryRunOption) {
                           "--transient", "--seed", "--out", "--trace-beats"})
     EXPECT_NE(run.out.find(opt), std::string::npos) << opt << "\n" << run.out;
 
+  // Defaults are shown, and where they come from when it is the preset.
+  for (const char* d : {"--out TEXT=run", "s=0.001", "default: the preset's simulation.beats"})
+    EXPECT_NE(run.out.find(d), std::string::npos) << d << "\n" << run.out;
+  const RunResult study = run_afsim({"study", "--help"}, root_);
+  for (const char* d : {"--out TEXT=results", "[50,70,90,110,130]"})
+    EXPECT_NE(study.out.find(d), std::string::npos) << d << "\n" << study.out;
+  // study offers neither --rr-file nor the recorded rhythm (it sets the rate of each run).
+  EXPECT_EQ(study.out.find("--rr-file"), std::string::npos) << study.out;
+  EXPECT_EQ(study.out.find("recorded"), std::string::npos) << study.out;
+  EXPECT_NE(run.out.find("recorded"), std::string::npos) << run.out;
+
   const RunResult params = run_afsim({"params", "--help"}, root_);
   EXPECT_EQ(params.exit_code, 0) << params.err;
   for (const char* opt :
