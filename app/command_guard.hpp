@@ -30,7 +30,11 @@ inline void require_gnuplot_before_simulating(const std::string& alternative) {
 /// A warning on stderr (not an error: the run goes on) when the integration method runs looser
 /// than its validated tolerances (solver/validated_tolerances.hpp).
 inline void warn_if_tolerance_unvalidated(const Parameters& p) {
-  if (const auto w = tolerance_warning(p.solver)) std::cerr << "afsim: warning: " << *w << '\n';
+  if (const auto w = tolerance_warning(p.solver)) {
+    const ValidatedTolerance v = validated_tolerance(p.solver.method);
+    std::cerr << "afsim: warning: " << *w << ": add --set solver.rtol=" << v.rtol
+              << " --set solver.atol=" << v.atol << '\n';
+  }
 }
 
 /// Runs `body` (which returns an exit code) and turns an exception into its message and code.

@@ -66,6 +66,9 @@ std::vector<SetEntry> set_entries(const py::list& entries);
 /// The validated parameter set of `a`, through the config loader as the CLI builds it.
 /// Throws ConfigError (ValueError in Python) with the loader's messages.
 Parameters resolve_parameters(const ModelArgs& a);
+/// A Python UserWarning when the integration method runs looser than its validated tolerances
+/// (solver/validated_tolerances.hpp), before a run, study or comparison.
+void warn_if_tolerance_unvalidated(const Parameters& p);
 
 /// JSON as text: the Python side decodes it with json.loads.
 inline py::str json_text(const nlohmann::json& j) { return py::str(j.dump()); }

@@ -19,6 +19,7 @@
 #include "afsim/model/parameter_schema.hpp"
 #include "afsim/output/run_output.hpp"
 #include "afsim/rhythm/rr_series.hpp"
+#include "afsim/solver/validated_tolerances.hpp"
 #include "afsim/version.hpp"
 #include "bindings.hpp"
 
@@ -104,6 +105,17 @@ Parameters resolve_parameters(const ModelArgs& a) {
     use_recorded_series(
         p, std::make_shared<const RrSeries>(rr_series_from_intervals(*a.rr_s, "rr", kArraySource)));
   return p;
+}
+
+void warn_if_tolerance_unvalidated(const Parameters& p) {
+  // As the CLI warns (app/command_guard.hpp), in Python's terms.
+  if (const auto w = tolerance_warning(p.solver)) {
+    const ValidatedTolerance v = validated_tolerance(p.solver.method);
+    std::ostringstream os;
+    os << *w << ": pass set={\"solver.rtol\": " << v.rtol << ", \"solver.atol\": " << v.atol << "}";
+    py::module_::import("warnings")
+        .attr("warn")(os.str(), py::module_::import("builtins").attr("UserWarning"), 2);
+  }
 }
 
 void register_parameters(py::module_& m) {

@@ -78,6 +78,7 @@ py::dict run(const ModelArgs& args, std::int64_t trace_beats, double trace_dt_s)
     throw_out_of_range("trace_dt", trace_dt_s, "[1e-06, 0.1] s");
   RunData data;
   data.params = resolve_parameters(args);
+  warn_if_tolerance_unvalidated(data.params);
   std::atomic<bool> cancel{false};
   run_interruptibly(cancel, [&] {
     const Parameters& p = data.params;

@@ -125,6 +125,7 @@ void register_studies(py::module_& m) {
             study_args(std::move(preset), overrides, std::move(rhythm), beats, transient, seed);
         StudyRequest req;
         req.base = resolve_parameters(args);
+        warn_if_tolerance_unvalidated(req.base);
         check_study_options(args, hr_bpm, threads);
         req.hr_bpm = std::move(hr_bpm);
         req.threads = threads;
@@ -147,6 +148,7 @@ void register_studies(py::module_& m) {
             study_args(std::move(preset), overrides, std::nullopt, beats, transient, seed);
         ComparisonRequest req;
         req.base = resolve_parameters(args);
+        warn_if_tolerance_unvalidated(req.base);
         check_study_options(args, hr_bpm, threads);
         req.hr_bpm = std::move(hr_bpm);
         req.threads = threads;

@@ -159,3 +159,13 @@ def test_a_rhythm_brings_its_atria():
 def test_a_heart_that_does_not_beat_is_a_simulation_error():
     with pytest.raises(afsim.SimulationError, match="no collected beat is complete"):
         afsim.run(set={"heart.lv.E_passive_mmHg_per_ml": 14}, beats=10, transient=2)
+
+
+def test_a_method_outside_its_validated_tolerance_warns():
+    with pytest.warns(UserWarning, match=r'solver.method = "dopri5" runs at rtol 0.0001.*'
+                                         r'pass set=\{"solver.rtol": 1e-06, "solver.atol": 1e-06\}'):
+        afsim.run(set={"solver.method": "dopri5"}, beats=3, transient=1)
+    import warnings
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        afsim.run(beats=3, transient=1)  # Rodas4 at its validated 1e-4: no warning

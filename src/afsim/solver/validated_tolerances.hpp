@@ -36,7 +36,8 @@ inline ValidatedTolerance validated_tolerance(SolverMethod m) {
 }
 
 /// A one-line warning when solver.rtol or solver.atol is looser than the method's validated
-/// setting, with the options that set it; nullopt otherwise.
+/// setting; nullopt otherwise. The caller adds how to set it in its own terms (the CLI's
+/// --set, the Python module's set=).
 inline std::optional<std::string> tolerance_warning(const SolverParameters& s) {
   const ValidatedTolerance v = validated_tolerance(s.method);
   if (s.rtol <= v.rtol && s.atol <= v.atol) return std::nullopt;
@@ -44,8 +45,7 @@ inline std::optional<std::string> tolerance_warning(const SolverParameters& s) {
   os << "solver.method = \"" << to_string(s.method) << "\" runs at rtol " << s.rtol << ", atol "
      << s.atol << ", looser than its validated rtol " << v.rtol << ", atol " << v.atol
      << " (every mean index within 0.1 % of the reference; docs/model-choices.md, \"Integration "
-        "method\"): add --set solver.rtol="
-     << v.rtol << " --set solver.atol=" << v.atol;
+        "method\")";
   return os.str();
 }
 
