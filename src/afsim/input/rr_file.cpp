@@ -147,6 +147,18 @@ class Parser {
     intervals_.push_back(v / scale);
   }
 
+  /// The first data line sets the number of fields; every later line must have as many.
+  void same_layout_as_the_first_line(std::size_t n) {
+    if (fields_per_line_ == 0) {
+      fields_per_line_ = n;
+      first_data_line_ = line_;
+    } else if (n != fields_per_line_) {
+      fail(std::to_string(n) + (n == 1 ? " field" : " fields") + ", but line " +
+           std::to_string(first_data_line_) + " has " + std::to_string(fields_per_line_) +
+           ": every line must have the same layout");
+    }
+  }
+
   void plain_line(std::string_view line) {
     if (const std::size_t hash = line.find('#'); hash != std::string_view::npos)
       line = line.substr(0, hash);
@@ -170,14 +182,7 @@ class Parser {
            " fields; expected one RR interval a line, or two (ann2rr -V: start time, RR "
            "interval); for more, give the number of the intervals' column (--rr-column 2, "
            "rhythm.rr_column = \"2\", for ann2rr -V -v: start time, RR interval, end time)");
-    if (fields_per_line_ == 0) {
-      fields_per_line_ = n;
-      first_data_line_ = line_;
-    } else if (n != fields_per_line_) {
-      fail(std::to_string(n) + (n == 1 ? " field" : " fields") + ", but line " +
-           std::to_string(first_data_line_) + " has " + std::to_string(fields_per_line_) +
-           ": every line must have the same layout");
-    }
+    same_layout_as_the_first_line(n);
     if (n == 2) {
       const double t = number(fields[0], "start time ");
       if (previous_start_ && !(t > *previous_start_)) {
@@ -206,14 +211,7 @@ class Parser {
       rest.remove_prefix(end);
     }
     if (n == 0) return;
-    if (fields_per_line_ == 0) {
-      fields_per_line_ = n;
-      first_data_line_ = line_;
-    } else if (n != fields_per_line_) {
-      fail(std::to_string(n) + (n == 1 ? " field" : " fields") + ", but line " +
-           std::to_string(first_data_line_) + " has " + std::to_string(fields_per_line_) +
-           ": every line must have the same layout");
-    }
+    same_layout_as_the_first_line(n);
     if (n < column_number_)
       fail(std::to_string(n) + (n == 1 ? " field" : " fields") + ", but the intervals are column " +
            std::to_string(column_number_) + " (--rr-column, rhythm.rr_column)");
