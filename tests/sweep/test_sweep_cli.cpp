@@ -426,6 +426,10 @@ TEST_F(SweepCli, ReadmeMpirunCommandRunsHere) {
     }
     // As root (CI containers) Open MPI also needs its consent, which no README reader needs.
     if (::geteuid() == 0) argv.insert(argv.begin() + 1, "--allow-run-as-root");
+#if defined(__SANITIZE_ADDRESS__)
+    // Open MPI's exit-time leaks, as in run_mpirun.
+    argv.insert(argv.begin() + 1, {"-x", "ASAN_OPTIONS=detect_leaks=0"});
+#endif
     EXPECT_EQ(spawn_and_wait(argv, root_), 0) << line;
   }
   EXPECT_EQ(found, 1u);
