@@ -43,6 +43,9 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
 # libcrypto: SHA-256 of recorded RR files (provenance in summary.json).
 find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)
+# Ceres Solver (Debian libceres-dev): the bound-constrained Levenberg-Marquardt fit of
+# `afsim calibrate` (src/afsim/calibration/fit.cpp, docs/calibration.md).
+find_package(Ceres 2 REQUIRED)
 
 set(AFSIM_TOML tomlplusplus::tomlplusplus)
 if(AFSIM_FUZZ)
@@ -108,12 +111,14 @@ afsim_layer(study DEPENDS output)
 target_link_libraries(afsim_study PUBLIC Threads::Threads)
 afsim_layer(figures DEPENDS study)
 afsim_layer(sweep DEPENDS figures)
+afsim_layer(calibration DEPENDS sweep)
+target_link_libraries(afsim_calibration PRIVATE Ceres::ceres)
 file(WRITE "${CMAKE_BINARY_DIR}/generated/afsim_layers.txt"
   "# layer: the layers its target links (CMakeLists.txt afsim_layer), bottom to top\n${AFSIM_LAYER_GRAPH}")
 
 # afsim_core: the whole library, for the programs (app/, python/, bench/, tests/, fuzz/).
 add_library(afsim_core INTERFACE)
-target_link_libraries(afsim_core INTERFACE afsim_sweep)
+target_link_libraries(afsim_core INTERFACE afsim_calibration)
 
 # MPI (Debian libopenmpi-dev, openmpi-bin): `mpirun -n K afsim sweep ...` spreads the cases of a
 # sweep over ranks (src/afsim/sweep/mpi_pool.*, docs/sweeps.md). Optional: without it the build

@@ -7,6 +7,8 @@ PACKAGES=(
   build-essential cmake            # compiler and build system
   libsundials-dev                  # CVODES: stiff BDF integrator with root finding
   libeigen3-dev                    # Eigen 3: fixed-size linear algebra of the Rosenbrock method
+  libceres-dev                     # Ceres Solver: bound-constrained Levenberg-Marquardt of
+                                   # afsim calibrate (src/afsim/calibration/, docs/calibration.md)
   libcli11-dev                     # command-line parsing
   libtomlplusplus-dev              # TOML config files
   nlohmann-json3-dev               # summary.json output

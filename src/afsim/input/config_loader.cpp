@@ -172,6 +172,8 @@ std::string join_presets() {
   return s;
 }
 
+}  // namespace
+
 std::size_t edit_distance(std::string_view a, std::string_view b) {
   std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
   for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
@@ -183,6 +185,8 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
   }
   return prev[b.size()];
 }
+
+namespace {
 
 std::string_view leaf_of(std::string_view key) {
   const auto dot = key.rfind('.');
@@ -204,6 +208,12 @@ std::string closest_key(const std::string& key) {
   }
   return best;
 }
+
+}  // namespace
+
+std::string closest_parameter_key(std::string_view key) { return closest_key(std::string(key)); }
+
+namespace {
 
 std::string closest_preset(std::string_view name) {
   std::string best;
@@ -228,6 +238,8 @@ FlatConfig resolve_preset(std::string_view name, int depth = 0) {
   return out;
 }
 
+}  // namespace
+
 std::string describe_range(const Range& r, std::string_view unit) {
   std::ostringstream os;
   const bool lo = std::isfinite(r.min), hi = std::isfinite(r.max);
@@ -242,6 +254,8 @@ std::string describe_range(const Range& r, std::string_view unit) {
   if (!unit.empty() && unit != "1") os << ' ' << unit;
   return os.str();
 }
+
+namespace {
 
 /// simulation.closure = "auto": leaflet angle with dynamic valves, end of forward flow with
 /// ideal valves (which have no angle). Resolved here, so the model only sees flow or angle.

@@ -18,6 +18,7 @@
 // simulation.beats given by the config file or an override (not the preset) must be that
 // number. A non-empty rr_file with another kind, and kind = "recorded" without rr_file, are
 // errors.
+#include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -33,6 +34,8 @@
 #include "afsim/model/parameters.hpp"
 
 namespace afsim {
+
+struct Range;  // model/parameter_schema.hpp
 
 class ConfigError : public std::runtime_error {
  public:
@@ -94,5 +97,11 @@ std::vector<std::string> parameter_keys();
 /// `s` as a TOML basic string ("..." with quotes, backslashes and control characters escaped),
 /// e.g. to pass a file name as an override: "rhythm.rr_file = " + toml_basic_string(path).
 std::string toml_basic_string(std::string_view s);
+/// Levenshtein distance (did-you-mean suggestions).
+std::size_t edit_distance(std::string_view a, std::string_view b);
+/// The configuration key a misspelt `key` most likely meant (the loader's did-you-mean).
+std::string closest_parameter_key(std::string_view key);
+/// A key's admissible range as the loader's messages state it ("> 0 mmHg/ml", "[20, 250] bpm").
+std::string describe_range(const Range& r, std::string_view unit);
 
 }  // namespace afsim

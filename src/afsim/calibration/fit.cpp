@@ -1,0 +1,217 @@
+#include "afsim/calibration/fit.hpp"
+
+#include <ceres/ceres.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <utility>
+
+#include "afsim/simulation/run.hpp"
+
+namespace afsim {
+
+const char* to_string(FitEvaluation::Kind k) {
+  return k == FitEvaluation::Kind::point ? "point" : "jacobian";
+}
+
+double to_unit(const CalibrationParameter& c, double x) {
+  if (c.scale == ParameterScale::log) return std::log(x / c.lower) / std::log(c.upper / c.lower);
+  return (x - c.lower) / (c.upper - c.lower);
+}
+
+double from_unit(const CalibrationParameter& c, double z) {
+  z = std::clamp(z, 0.0, 1.0);
+  if (c.scale == ParameterScale::log) return c.lower * std::pow(c.upper / c.lower, z);
+  // The end points exactly, whatever the rounding of lower + z (upper - lower).
+  if (z == 1.0) return c.upper;
+  return c.lower + z * (c.upper - c.lower);
+}
+
+namespace {
+
+/// Runs the evaluations of the fit and keeps their history; remembers the last point so the
+/// Jacobian at an accepted step does not simulate that point again.
+class Evaluator {
+ public:
+  Evaluator(const CalibrationFile& file, const FitOptions& options, FitResult& result)
+      : file_(file), residuals_(file), options_(options), result_(result) {}
+
+  std::vector<double> values(const double* z) const {
+    std::vector<double> x(file_.parameters.size());
+    for (std::size_t j = 0; j < x.size(); ++j) x[j] = from_unit(file_.parameters[j], z[j]);
+    return x;
+  }
+
+  const Evaluation& at(const double* z, FitEvaluation::Kind kind, std::size_t column) {
+    const std::vector<double> zz(z, z + file_.parameters.size());
+    if (kind == FitEvaluation::Kind::point && last_ && last_z_ == zz)
+      return result_.history[*last_].evaluation;
+    FitEvaluation record{kind, column, residuals_.evaluate(values(z), options_.cancel)};
+    if (!record.evaluation.ok) ++result_.failed_evaluations;
+    result_.history.push_back(std::move(record));
+    if (options_.on_evaluation)
+      options_.on_evaluation(result_.history.size(), result_.history.back());
+    const Evaluation& e = result_.history.back().evaluation;
+    if (kind == FitEvaluation::Kind::point) last_z_ = zz, last_ = result_.history.size() - 1;
+    return e;  // valid until the next evaluation
+  }
+
+  const CalibrationFile& file() const { return file_; }
+  bool interrupted = false;
+
+ private:
+  const CalibrationFile& file_;
+  TargetResiduals residuals_;
+  const FitOptions& options_;
+  FitResult& result_;
+  std::vector<double> last_z_;
+  std::optional<std::size_t> last_;  ///< its index in the history
+};
+
+class SimulationCost final : public ceres::CostFunction {
+ public:
+  explicit SimulationCost(Evaluator& evaluator) : evaluator_(evaluator) {
+    set_num_residuals(static_cast<int>(evaluator.file().targets.size()));
+    mutable_parameter_block_sizes()->push_back(
+        static_cast<std::int32_t>(evaluator.file().parameters.size()));
+  }
+
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    try {
+      return evaluate(parameters[0], residuals, jacobians ? jacobians[0] : nullptr);
+    } catch (const Interrupted&) {
+      evaluator_.interrupted = true;
+      return false;
+    }
+  }
+
+ private:
+  bool evaluate(const double* z, double* residuals, double* jacobian) const {
+    const auto& file = evaluator_.file();
+    const std::size_t n = file.parameters.size(), m = file.targets.size();
+    // A copy: the history (and the reference) may move with the next evaluations.
+    const Evaluation centre = evaluator_.at(z, FitEvaluation::Kind::point, 0);
+    if (!centre.ok) return false;
+    std::copy(centre.residuals.begin(), centre.residuals.end(), residuals);
+    if (!jacobian) return true;
+    std::vector<double> zz(z, z + n);
+    // Ceres may ask for the Jacobian at one point twice (after accepting a step, and again to
+    // start the next iteration): the simulations of the first time are reused.
+    if (zz == jacobian_z_) {
+      std::copy(jacobian_.begin(), jacobian_.end(), jacobian);
+      return true;
+    }
+    const double h = file.fit.step;
+    for (std::size_t j = 0; j < n; ++j) {
+      // Forward, or backward where a forward step would leave the box.
+      const double step = zz[j] + h <= 1.0 ? h : -h;
+      const double saved = zz[j];
+      zz[j] = saved + step;
+      const Evaluation& e = evaluator_.at(zz.data(), FitEvaluation::Kind::jacobian_column, j);
+      zz[j] = saved;
+      if (!e.ok) return false;
+      for (std::size_t i = 0; i < m; ++i)
+        jacobian[i * n + j] = (e.residuals[i] - centre.residuals[i]) / step;
+    }
+    jacobian_z_ = zz;
+    jacobian_.assign(jacobian, jacobian + m * n);
+    return true;
+  }
+
+  Evaluator& evaluator_;
+  mutable std::vector<double> jacobian_z_, jacobian_;  ///< the last Jacobian and its point
+};
+
+class StopWhenInterrupted final : public ceres::IterationCallback {
+ public:
+  explicit StopWhenInterrupted(const Evaluator& e) : evaluator_(e) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary&) override {
+    return evaluator_.interrupted ? ceres::SOLVER_ABORT : ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  const Evaluator& evaluator_;
+};
+
+}  // namespace
+
+FitResult fit_calibration(const CalibrationFile& file, const FitOptions& options) {
+  FitResult result;
+  const std::size_t n = file.parameters.size(), m = file.targets.size();
+  if (n == 0 || m < n)
+    throw std::invalid_argument("fit_calibration: needs 1 <= parameters <= targets");
+  for (const auto& c : file.parameters) result.start.push_back(c.start);
+
+  Evaluator evaluator(file, options, result);
+  std::vector<double> z(n);
+  for (std::size_t j = 0; j < n; ++j) z[j] = to_unit(file.parameters[j], file.parameters[j].start);
+
+  ceres::Problem::Options problem_options;
+  problem_options.cost_function_ownership = ceres::TAKE_OWNERSHIP;
+  ceres::Problem problem(problem_options);
+  problem.AddResidualBlock(new SimulationCost(evaluator), nullptr, z.data());
+  for (std::size_t j = 0; j < n; ++j) {
+    problem.SetParameterLowerBound(z.data(), static_cast<int>(j), 0.0);
+    problem.SetParameterUpperBound(z.data(), static_cast<int>(j), 1.0);
+  }
+  StopWhenInterrupted stop(evaluator);
+  ceres::Solver::Options so;
+  so.minimizer_type = ceres::TRUST_REGION;
+  so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = file.fit.max_iterations;
+  so.function_tolerance = file.fit.function_tolerance;
+  so.parameter_tolerance = file.fit.parameter_tolerance;
+  so.gradient_tolerance = 0;  // the FD gradient is too noisy to stop on
+  so.num_threads = 1;
+  so.logging_type = ceres::SILENT;
+  so.minimizer_progress_to_stdout = false;
+  so.callbacks.push_back(&stop);
+  so.update_state_every_iteration = false;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &problem, &summary);
+  if (evaluator.interrupted) throw Interrupted();
+
+  result.at_start = result.history.empty() ? Evaluation{} : result.history.front().evaluation;
+  if (!result.at_start.ok) {
+    const std::string why = result.at_start.error.empty() ? summary.message : result.at_start.error;
+    throw CalibrationError(file.source.string() + ": the start point fails: " + why);
+  }
+  result.iterations = static_cast<int>(summary.iterations.size()) - 1;
+  result.converged = summary.termination_type == ceres::CONVERGENCE;
+  result.termination = summary.message;
+  result.estimate = evaluator.values(z.data());
+
+  // The evaluation at the estimate and the last Jacobian made there (in natural units).
+  std::vector<double> z_estimate = z;
+  for (std::size_t k = 0; k < result.history.size(); ++k) {
+    const auto& h = result.history[k];
+    if (h.kind != FitEvaluation::Kind::point || !h.evaluation.ok ||
+        h.evaluation.x != result.estimate)
+      continue;
+    result.at_estimate = h.evaluation;
+    std::vector<double> jac(m * n);
+    std::size_t found = 0;
+    for (std::size_t q = k + 1; q < result.history.size() && q <= k + n; ++q) {
+      const auto& col = result.history[q];
+      if (col.kind != FitEvaluation::Kind::jacobian_column || !col.evaluation.ok) break;
+      const std::size_t j = col.column;
+      const double dx = col.evaluation.x[j] - result.estimate[j];
+      for (std::size_t i = 0; i < m; ++i)
+        jac[i * n + j] = (col.evaluation.residuals[i] - h.evaluation.residuals[i]) / dx;
+      ++found;
+    }
+    if (found == n) result.jacobian = std::move(jac);
+  }
+  if (!result.at_estimate.ok) {  // not evaluated as a point (cannot happen with Ceres' LM)
+    TargetResiduals r(file);
+    result.at_estimate = r.evaluate(result.estimate, options.cancel);
+  }
+  return result;
+}
+
+}  // namespace afsim

@@ -1,0 +1,61 @@
+#pragma once
+// The fit of a calibration (docs/calibration.md): weighted least squares on the residuals
+// r = (model - value) / sd of every target (residuals.hpp), minimised by bound-constrained
+// Levenberg-Marquardt (Ceres Solver's trust-region LM, dense QR).
+//
+// The optimiser works on normalised coordinates z in [0, 1]: x = lower + z (upper - lower) on a
+// linear scale, x = lower (upper / lower)^z on a log scale, so the bounds are the box [0, 1]^n.
+// The Jacobian is a forward difference in z with the step FitSettings::step (a fraction of the
+// range; backward at the upper bound, so no evaluation leaves the bounds): one evaluation per
+// parameter, each a full set of simulations. An evaluation whose loader or simulation fails is
+// a failed step (the cost function returns false: Ceres shrinks the trust region and tries a
+// shorter step), recorded in the history, never a crash; a failure at the start is reported.
+#include <atomic>
+#include <cstddef>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "afsim/calibration/calibration_file.hpp"
+#include "afsim/calibration/residuals.hpp"
+
+namespace afsim {
+
+/// One evaluation in the order the fit made them.
+struct FitEvaluation {
+  enum class Kind { point, jacobian_column };
+  Kind kind = Kind::point;
+  std::size_t column = 0;  ///< jacobian_column: which parameter was stepped
+  Evaluation evaluation;
+};
+const char* to_string(FitEvaluation::Kind);
+
+struct FitOptions {
+  const std::atomic<bool>* cancel = nullptr;  ///< Interrupted is thrown when set
+  /// After every evaluation: how many so far and the one just made.
+  std::function<void(std::size_t count, const FitEvaluation&)> on_evaluation;
+};
+
+struct FitResult {
+  std::vector<double> start;     ///< parameter values (file order)
+  std::vector<double> estimate;  ///< the best point found
+  Evaluation at_start, at_estimate;
+  /// d r_i / d x_j at the estimate (targets x parameters, row-major), natural units: the
+  /// forward differences of the last Jacobian evaluation there (empty if none was made).
+  std::vector<double> jacobian;
+  int iterations = 0;
+  std::size_t failed_evaluations = 0;
+  bool converged = false;   ///< Ceres' termination is CONVERGENCE
+  std::string termination;  ///< Ceres' message
+  std::vector<FitEvaluation> history;
+};
+
+/// Fits the file's parameters to its targets from their start values. Throws CalibrationError
+/// when the start point itself fails (its message), Interrupted when options.cancel is set.
+FitResult fit_calibration(const CalibrationFile& file, const FitOptions& options = {});
+
+/// The normalised coordinate of x for parameter c, and back.
+double to_unit(const CalibrationParameter& c, double x);
+double from_unit(const CalibrationParameter& c, double z);
+
+}  // namespace afsim

@@ -1,0 +1,114 @@
+// The fit (src/afsim/calibration/fit.hpp) on a known truth: targets made by a run at parameter
+// values set away from the preset; the fit from the preset's values recovers them. Small: 2
+// parameters, 4 targets, 60 collected beats after 20 transient, one rate (a few seconds).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <string>
+
+#include "afsim/calibration/calibration_file.hpp"
+#include "afsim/calibration/fit.hpp"
+#include "afsim/calibration/residuals.hpp"
+#include "support/temp_dir_fixture.hpp"
+
+namespace afsim {
+namespace {
+
+using CalibrationFit = testing_support::TempDirFixture;
+
+constexpr double kTrueElastance = 2.75;   // heart.lv.E_active_mmHg_per_ml (preset 2.42)
+constexpr double kTrueResistance = 0.60;  // systemic.arterioles_R_mmHg_s_per_ml (preset 0.5)
+
+CalibrationFile small_case(const std::filesystem::path& dir) {
+  std::ofstream(dir / "base.toml") << "base = \"anselmino2015-af\"\n[simulation]\n"
+                                   << "transient_beats = 20\n";
+  std::ofstream(dir / "cal.toml") << R"(base = "base.toml"
+beats = 60
+seed = 11
+hr_bpm = [75]
+
+[[parameter]]
+key = "heart.lv.E_active_mmHg_per_ml"
+lower = 1.5
+upper = 3.5
+
+[[parameter]]
+key = "systemic.arterioles_R_mmHg_s_per_ml"
+lower = 0.25
+upper = 1.0
+scale = "log"
+
+[[target]]
+index = "SV"
+value = 1
+sd = 1
+[[target]]
+index = "P_sas"
+value = 1
+sd = 1
+[[target]]
+index = "EF"
+value = 1
+sd = 1
+[[target]]
+index = "P_sas"
+statistic = "sd"
+value = 1
+sd = 1
+)";
+  return load_calibration_file(dir / "cal.toml");
+}
+
+TEST(CalibrationFitUnits, NormalisedCoordinatesRoundTrip) {
+  CalibrationParameter lin{"k", 1.5, 3.5, ParameterScale::linear, 2, ""};
+  CalibrationParameter log{"k", 0.25, 1.0, ParameterScale::log, 0.5, ""};
+  EXPECT_DOUBLE_EQ(to_unit(lin, 2.5), 0.5);
+  EXPECT_DOUBLE_EQ(to_unit(log, 0.5), 0.5);  // the geometric middle
+  EXPECT_DOUBLE_EQ(from_unit(lin, 1.0), 3.5);
+  EXPECT_DOUBLE_EQ(from_unit(log, 0.0), 0.25);
+  EXPECT_NEAR(from_unit(log, to_unit(log, 0.37)), 0.37, 1e-15);
+}
+
+TEST_F(CalibrationFit, AnEvaluationTheLoaderRejectsIsAFailureNamingTheParameter) {
+  const CalibrationFile f = small_case(root_);
+  const Evaluation e = TargetResiduals(f).evaluate({-1.0, 0.5});
+  EXPECT_FALSE(e.ok);
+  EXPECT_TRUE(e.residuals.empty());
+  EXPECT_NE(e.error.find("cal.toml:6: key 'heart.lv.E_active_mmHg_per_ml' = -1 is out of range"),
+            std::string::npos)
+      << e.error;
+}
+
+TEST_F(CalibrationFit, RecoversKnownParametersFromThePresetsValues) {
+  CalibrationFile f = small_case(root_);
+  // The targets: the model at the truth, with a 2 % measurement SD each.
+  const Evaluation truth = TargetResiduals(f).evaluate({kTrueElastance, kTrueResistance});
+  ASSERT_TRUE(truth.ok) << truth.error;
+  for (std::size_t i = 0; i < f.targets.size(); ++i) {
+    f.targets[i].value = truth.model[i];
+    f.targets[i].sd = 0.02 * std::abs(truth.model[i]);
+  }
+  const FitResult r = fit_calibration(f);
+  for (const auto& h : r.history) EXPECT_TRUE(h.evaluation.ok) << h.evaluation.error;
+  EXPECT_DOUBLE_EQ(r.start[0], 2.42);
+  EXPECT_DOUBLE_EQ(r.start[1], 0.5);
+  EXPECT_GT(r.at_start.cost, 1.0);  // the start is several SDs away
+  ASSERT_EQ(r.estimate.size(), 2u);
+  EXPECT_NEAR(r.estimate[0], kTrueElastance, 0.01 * kTrueElastance);
+  EXPECT_NEAR(r.estimate[1], kTrueResistance, 0.01 * kTrueResistance);
+  EXPECT_LT(r.at_estimate.cost, 1e-3);
+  EXPECT_EQ(r.failed_evaluations, 0u);
+  EXPECT_EQ(r.jacobian.size(), 8u);  // 4 targets x 2 parameters, at the estimate
+  // SV rises with the LV's contractility, and mean arterial pressure with the resistance.
+  EXPECT_GT(r.jacobian[0 * 2 + 0], 0.0);
+  EXPECT_GT(r.jacobian[1 * 2 + 1], 0.0);
+  std::printf(
+      "known truth: E_active %.6f (truth %.4f), arterioles_R %.6f (truth %.4f), cost "
+      "%.3g -> %.3g, %d iterations, %zu evaluations, %s\n",
+      r.estimate[0], kTrueElastance, r.estimate[1], kTrueResistance, r.at_start.cost,
+      r.at_estimate.cost, r.iterations, r.history.size(), r.termination.c_str());
+}
+
+}  // namespace
+}  // namespace afsim
