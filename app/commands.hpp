@@ -26,5 +26,6 @@ Command add_params_command(CLI::App& app);
 Command add_presets_command(CLI::App& app);
 Command add_sweep_command(CLI::App& app);
 Command add_sensitivity_command(CLI::App& app);
+Command add_calibrate_command(CLI::App& app);
 
 }  // namespace afsim::app

@@ -41,10 +41,10 @@ int main(int argc, char** argv) {
       "Exit codes: 0 ok, 1 simulation failure, 2 usage or input error, 130 interrupted.\n"
       "Run 'afsim <command> --help' for the options of a command.");
   const std::vector<afsim::app::Command> commands = {
-      afsim::app::add_run_command(app),        afsim::app::add_study_command(app),
-      afsim::app::add_compare_command(app),    afsim::app::add_params_command(app),
-      afsim::app::add_presets_command(app),    afsim::app::add_sweep_command(app),
-      afsim::app::add_sensitivity_command(app)};
+      afsim::app::add_run_command(app),         afsim::app::add_study_command(app),
+      afsim::app::add_compare_command(app),     afsim::app::add_params_command(app),
+      afsim::app::add_presets_command(app),     afsim::app::add_sweep_command(app),
+      afsim::app::add_sensitivity_command(app), afsim::app::add_calibrate_command(app)};
 
   try {
     app.parse(argc, argv);
@@ -62,6 +62,6 @@ int main(int argc, char** argv) {
   for (const auto& command : commands)
     if (command.cli->parsed()) return command.run();
   std::cerr << "afsim: error: a command is required: run, study, compare, sweep, sensitivity, "
-               "params or presets (see afsim --help)\n";
+               "calibrate, params or presets (see afsim --help)\n";
   return afsim::app::kInputError;
 }

@@ -10,8 +10,8 @@
 //   [fit]                       # optional: settings of the fit (defaults: FitSettings)
 //   max_iterations = 50
 //   step = 0.01                 # finite-difference step, fraction of each parameter's range
-//   function_tolerance = 1e-6
-//   parameter_tolerance = 1e-6
+//   function_tolerance = 1e-4
+//   parameter_tolerance = 1e-4
 //
 //   [[parameter]]
 //   key = "heart.lv.E_active_mmHg_per_ml"   # a real-valued key of `afsim params`
@@ -44,9 +44,10 @@
 
 namespace afsim {
 
-class CalibrationError : public std::runtime_error {
+/// A bad calibration file: an input error (a ConfigError, so commands exit with 2).
+class CalibrationError : public ConfigError {
  public:
-  using std::runtime_error::runtime_error;
+  using ConfigError::ConfigError;
 };
 
 enum class ParameterScale { linear, log };
@@ -79,8 +80,11 @@ struct FitSettings {
   /// Forward-difference step of the Jacobian, as a fraction of each parameter's bound range (in
   /// the parameter's scale): large enough to stand above the integrator's tolerance.
   double step = 0.01;
-  double function_tolerance = 1e-6;
-  double parameter_tolerance = 1e-6;
+  /// Converged when the cost's relative decrease, or the step's relative size in the normalised
+  /// coordinates (fit.hpp), falls below these. Not finer: the integrator's tolerance (rtol 1e-4)
+  /// makes the cost noisy at about 1e-4 relative, and smaller steps only chase that noise.
+  double function_tolerance = 1e-4;
+  double parameter_tolerance = 1e-4;
 };
 
 struct CalibrationFile {

@@ -179,7 +179,7 @@ FitResult fit_calibration(const CalibrationFile& file, const FitOptions& options
   result.at_start = result.history.empty() ? Evaluation{} : result.history.front().evaluation;
   if (!result.at_start.ok) {
     const std::string why = result.at_start.error.empty() ? summary.message : result.at_start.error;
-    throw CalibrationError(file.source.string() + ": the start point fails: " + why);
+    throw FitFailure(file.source.string() + ": the start point fails: " + why);
   }
   result.iterations = static_cast<int>(summary.iterations.size()) - 1;
   result.converged = summary.termination_type == ceres::CONVERGENCE;

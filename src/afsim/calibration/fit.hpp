@@ -13,6 +13,7 @@
 #include <atomic>
 #include <cstddef>
 #include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,13 @@
 #include "afsim/calibration/residuals.hpp"
 
 namespace afsim {
+
+/// The fit could not start: the evaluation at the start point failed (a simulation failure,
+/// not an input error: commands exit with 1).
+class FitFailure : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 /// One evaluation in the order the fit made them.
 struct FitEvaluation {
@@ -50,8 +58,8 @@ struct FitResult {
   std::vector<FitEvaluation> history;
 };
 
-/// Fits the file's parameters to its targets from their start values. Throws CalibrationError
-/// when the start point itself fails (its message), Interrupted when options.cancel is set.
+/// Fits the file's parameters to its targets from their start values. Throws FitFailure when
+/// the start point itself fails (with its message), Interrupted when options.cancel is set.
 FitResult fit_calibration(const CalibrationFile& file, const FitOptions& options = {});
 
 /// The normalised coordinate of x for parameter c, and back.

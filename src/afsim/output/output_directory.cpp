@@ -23,8 +23,8 @@ struct Ownership {
 
 // The entries each command writes (README.md "Outputs", docs/sweeps.md). summary.json and
 // figures/ are written by several commands, so they mark none.
-const std::array<Ownership, 4>& ownerships() {
-  static const std::array<Ownership, 4> table = {{
+const std::array<Ownership, 5>& ownerships() {
+  static const std::array<Ownership, 5> table = {{
       {OutputCommand::run,
        {"beats.csv", "summary.json", "trace.csv", "figures"},
        {"beats.csv", "trace.csv"},
@@ -40,6 +40,10 @@ const std::array<Ownership, 4>& ownerships() {
       {OutputCommand::sweep,
        {"manifest.json", "design.csv", "cases", "cases.csv", "sobol.csv", "sobol.md", "figures"},
        {"manifest.json", "design.csv", "cases", "cases.csv", "sobol.csv", "sobol.md"},
+       false},
+      {OutputCommand::calibrate,
+       {"fit.csv", "parameters.csv", "history.csv", "calibrated.toml"},
+       {"fit.csv", "parameters.csv", "history.csv", "calibrated.toml"},
        false},
   }};
   return table;
@@ -92,6 +96,8 @@ const char* to_string(OutputCommand c) {
       return "compare";
     case OutputCommand::sweep:
       return "sweep";
+    case OutputCommand::calibrate:
+      return "calibrate";
   }
   return "?";
 }

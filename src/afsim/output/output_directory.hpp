@@ -17,13 +17,14 @@
 
 namespace afsim {
 
-enum class OutputCommand { run, study, compare, sweep };
+enum class OutputCommand { run, study, compare, sweep, calibrate };
 
-/// "run", "study", "compare", "sweep" (the command's name as typed).
+/// "run", "study", "compare", "sweep", "calibrate" (the command's name as typed).
 const char* to_string(OutputCommand c);
 
 /// The command whose outputs `dir` holds, by the file only that command writes (beats.csv,
-/// table1.csv or a hr_<rate>/ directory, compare.csv or af/ and nsr/, manifest.json);
+/// table1.csv or a hr_<rate>/ directory, compare.csv or af/ and nsr/, manifest.json,
+/// calibrated.toml or fit.csv);
 /// nullopt if none (a missing or empty directory, or only the user's files).
 std::optional<OutputCommand> outputs_in(const std::filesystem::path& dir);
 

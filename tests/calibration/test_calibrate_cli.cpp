@@ -1,0 +1,120 @@
+// afsim calibrate FILE --out DIR (app/calibrate_command.cpp): the outputs of a small fit, a
+// calibrated.toml that `afsim run --config` loads with the estimate, and bad input as one line,
+// exit 2, nothing written.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <sstream>
+#include <string>
+
+#include "afsim/input/config_loader.hpp"
+#include "afsim/output/csv_cells.hpp"
+#include "support/afsim_process.hpp"
+#include "support/temp_dir_fixture.hpp"
+
+namespace afsim {
+namespace {
+
+namespace fs = std::filesystem;
+using testing_support::read_text;
+using testing_support::run_afsim;
+using testing_support::write_text;
+using CalibrateCli = testing_support::TempDirFixture;
+
+/// One parameter, one target: SV = 62 ml at 75 bpm (the preset gives about 58 ml); 20 beats after
+/// 10 transient, so the whole fit takes well under a second.
+const char* kCalibration = R"(base = "base.toml"
+beats = 20
+seed = 3
+hr_bpm = [75]
+
+[[parameter]]
+key = "heart.lv.E_active_mmHg_per_ml"
+lower = 1.5
+upper = 3.5
+
+[[target]]
+index = "SV"
+value = 62
+sd = 2
+)";
+
+void write_case(const fs::path& dir, const std::string& calibration = kCalibration) {
+  write_text(dir / "base.toml",
+             "base = \"anselmino2015-af\"\n[simulation]\ntransient_beats = 10\n");
+  write_text(dir / "cal.toml", calibration);
+}
+
+/// The cells of the second line (the first row) of a CSV file.
+std::vector<std::string> first_row(const fs::path& csv_file) {
+  std::istringstream in(read_text(csv_file));
+  std::string header, row;
+  std::getline(in, header);
+  std::getline(in, row);
+  return csv::split_cells(row);
+}
+
+TEST_F(CalibrateCli, WritesTheFitAndAConfigThatReproducesTheEstimate) {
+  write_case(root_);
+  const auto out = root_ / "out";
+  const auto r =
+      run_afsim({"calibrate", (root_ / "cal.toml").string(), "--out", out.string()}, root_);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("afsim calibrate: 1 parameters, 1 targets"), std::string::npos) << r.out;
+  for (const char* name : {"fit.csv", "parameters.csv", "history.csv", "calibrated.toml"})
+    EXPECT_TRUE(fs::is_regular_file(out / name)) << name;
+  const auto fit = first_row(out / "fit.csv");
+  ASSERT_EQ(fit.size(), 10u);
+  EXPECT_EQ(fit[0], "SV");
+  const double fitted = csv::parse_number(fit[7], "fit.csv");
+  EXPECT_NEAR(fitted, 62.0, 0.2);  // one parameter for one target: the fit meets it
+  const auto parameter = first_row(out / "parameters.csv");
+  ASSERT_EQ(parameter.size(), 7u);
+  EXPECT_EQ(parameter[0], "heart.lv.E_active_mmHg_per_ml");
+  const double estimate = csv::parse_number(parameter[5], "parameters.csv");
+  EXPECT_GT(estimate, 2.42);  // a larger stroke volume needs a stronger ventricle
+  EXPECT_EQ(parameter[6], "no");
+  ConfigRequest request;
+  request.file = out / "calibrated.toml";
+  const Parameters p = load_parameters(request);
+  EXPECT_NEAR(p.heart.lv.E_active_mmHg_per_ml, estimate, 1e-5 * estimate);
+  EXPECT_EQ(p.simulation.beats, 20);
+  EXPECT_EQ(p.simulation.transient_beats, 10);
+  EXPECT_EQ(p.simulation.seed, 3u);
+  EXPECT_DOUBLE_EQ(p.rhythm.hr_bpm, 75.0);
+  // history.csv: every evaluation, the first at the start.
+  const auto history = first_row(out / "history.csv");
+  ASSERT_EQ(history.size(), 7u);
+  EXPECT_EQ(history[1], "point");
+  EXPECT_EQ(history[3], "2.42");
+  EXPECT_EQ(history[5], "ok");
+}
+
+TEST_F(CalibrateCli, BadInputIsOneLineExitTwoAndNothingWritten) {
+  std::string bad = kCalibration;
+  bad.replace(bad.find("sd = 2"), 6, "sd = -1");
+  write_case(root_, bad);
+  const auto out = root_ / "out";
+  const auto r =
+      run_afsim({"calibrate", (root_ / "cal.toml").string(), "--out", out.string()}, root_);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "afsim: error: " + (root_ / "cal.toml").string() +
+                       ":14: 'sd' = -1 must be > 0 (the measurement's uncertainty, in ml)\n");
+  EXPECT_FALSE(fs::exists(out));
+  const auto missing = run_afsim({"calibrate", (root_ / "nope.toml").string()}, root_);
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.err.find("nope.toml: cannot read the calibration file"), std::string::npos);
+}
+
+TEST_F(CalibrateCli, RefusesAnotherCommandsDirectory) {
+  write_case(root_);
+  write_text(root_ / "beats.csv", "beat\n");  // `afsim run`'s outputs
+  const auto r =
+      run_afsim({"calibrate", (root_ / "cal.toml").string(), "--out", root_.string()}, root_);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("holds the outputs of `afsim run`"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(root_ / "fit.csv"));
+}
+
+}  // namespace
+}  // namespace afsim
