@@ -1,11 +1,13 @@
 // afsim calibrate: fits parameters of the model to a patient's measurements (docs/calibration.md).
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <memory>
 #include <string>
+#include <thread>
 
 #include "afsim/calibration/calibration_file.hpp"
 #include "afsim/calibration/calibration_outputs.hpp"
@@ -14,6 +16,7 @@
 #include "afsim/output/output_directory.hpp"
 #include "command_guard.hpp"
 #include "commands.hpp"
+#include "option_checks.hpp"
 
 namespace afsim::app {
 
@@ -36,6 +39,7 @@ struct CalibrateCommand {
   std::string out = "calibration";
   bool quiet = false;
   bool force = false;
+  int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 
   int execute() {
     // Inputs are checked before the output directory exists (no directory for a bad input).
@@ -46,6 +50,7 @@ struct CalibrateCommand {
     try {
       FitOptions options;
       options.cancel = &cancel_flag();
+      options.threads = threads;
       const bool progress = !quiet && ::isatty(2);
       if (progress)
         options.on_evaluation = [](std::size_t count, const FitEvaluation& e) {
@@ -81,6 +86,10 @@ Command add_calibrate_command(CLI::App& app) {
       "calibrated.toml");
   cmd->add_option("FILE", st->file, "The calibration file (TOML)")->required();
   cmd->add_option("--out", st->out, "Output directory (created if missing)")->capture_default_str();
+  cmd->add_option("--threads", st->threads,
+                  "Jacobian columns simulated in parallel (default: all cores); the results do "
+                  "not depend on it")
+      ->check(whole_number_in(1, kMaxThreads));
   cmd->add_flag("--quiet", st->quiet, "Print only errors and warnings (no progress, no summary)");
   cmd->add_flag("--force", st->force,
                 "Replace the outputs of another afsim command (run, study, ...) in --out");

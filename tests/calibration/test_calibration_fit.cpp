@@ -103,11 +103,63 @@ TEST_F(CalibrationFit, RecoversKnownParametersFromThePresetsValues) {
   // SV rises with the LV's contractility, and mean arterial pressure with the resistance.
   EXPECT_GT(r.jacobian[0 * 2 + 0], 0.0);
   EXPECT_GT(r.jacobian[1 * 2 + 1], 0.0);
+  // The Jacobian's columns on two threads: the same fit, evaluation for evaluation.
+  FitOptions two_threads;
+  two_threads.threads = 2;
+  const FitResult r2 = fit_calibration(f, two_threads);
+  EXPECT_EQ(r2.estimate, r.estimate);
+  ASSERT_EQ(r2.history.size(), r.history.size());
+  for (std::size_t k = 0; k < r.history.size(); ++k) {
+    EXPECT_EQ(r2.history[k].kind, r.history[k].kind);
+    EXPECT_EQ(r2.history[k].evaluation.residuals, r.history[k].evaluation.residuals);
+  }
   std::printf(
       "known truth: E_active %.6f (truth %.4f), arterioles_R %.6f (truth %.4f), cost "
       "%.3g -> %.3g, %d iterations, %zu evaluations, %s\n",
       r.estimate[0], kTrueElastance, r.estimate[1], kTrueResistance, r.at_start.cost,
       r.at_estimate.cost, r.iterations, r.history.size(), r.termination.c_str());
+}
+
+TEST_F(CalibrationFit, AFailedEvaluationIsAFailedStepAndTheFitGoesOn) {
+  // The mitral valve's opening angle: below theta_min_deg (5 deg) the loader refuses the set, and
+  // the first step toward the target stroke volume (larger: a smaller opening angle) lands at
+  // the lower bound, 1 deg, there. Ceres shrinks the step and finds the angle that meets it.
+  std::ofstream(root_ / "base.toml") << "base = \"anselmino2015-af\"\n[simulation]\n"
+                                     << "transient_beats = 10\n";
+  std::ofstream(root_ / "cal.toml") << R"(base = "base.toml"
+beats = 20
+seed = 3
+hr_bpm = [75]
+
+[[parameter]]
+key = "valves.mitral.theta_max_deg"
+lower = 1
+upper = 89
+
+[[target]]
+index = "SV"
+value = 90
+sd = 1
+)";
+  const FitResult r = fit_calibration(load_calibration_file(root_ / "cal.toml"));
+  ASSERT_GE(r.failed_evaluations, 1u);
+  std::size_t failed = 0;
+  for (const auto& h : r.history)
+    if (!h.evaluation.ok) {
+      ++failed;
+      EXPECT_TRUE(h.evaluation.residuals.empty());
+      EXPECT_NE(h.evaluation.error.find("cal.toml: at valves.mitral.theta_max_deg = 1: "),
+                std::string::npos)
+          << h.evaluation.error;
+      EXPECT_NE(h.evaluation.error.find("must be below theta_max_deg"), std::string::npos)
+          << h.evaluation.error;
+    }
+  EXPECT_EQ(failed, r.failed_evaluations);
+  EXPECT_TRUE(r.at_estimate.ok);
+  EXPECT_GT(r.estimate[0], 5.0);
+  EXPECT_LT(r.estimate[0], 75.0);
+  ASSERT_EQ(r.at_estimate.model.size(), 1u);
+  EXPECT_NEAR(r.at_estimate.model[0], 90.0, 0.1);  // within 0.1 of the target's SD
 }
 
 }  // namespace

@@ -3,10 +3,13 @@
 #include <ceres/ceres.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <exception>
 #include <memory>
 #include <optional>
 #include <stdexcept>
+#include <thread>
 #include <utility>
 
 #include "afsim/simulation/run.hpp"
@@ -45,24 +48,55 @@ class Evaluator {
     return x;
   }
 
-  const Evaluation& at(const double* z, FitEvaluation::Kind kind, std::size_t column) {
+  /// The evaluation at z (a point of the fit), the last one again if z is the last point.
+  const Evaluation& at(const double* z) {
     const std::vector<double> zz(z, z + file_.parameters.size());
-    if (kind == FitEvaluation::Kind::point && last_ && last_z_ == zz)
-      return result_.history[*last_].evaluation;
-    FitEvaluation record{kind, column, residuals_.evaluate(values(z), options_.cancel)};
-    if (!record.evaluation.ok) ++result_.failed_evaluations;
-    result_.history.push_back(std::move(record));
-    if (options_.on_evaluation)
-      options_.on_evaluation(result_.history.size(), result_.history.back());
-    const Evaluation& e = result_.history.back().evaluation;
-    if (kind == FitEvaluation::Kind::point) last_z_ = zz, last_ = result_.history.size() - 1;
-    return e;  // valid until the next evaluation
+    if (last_ && last_z_ == zz) return result_.history[*last_].evaluation;
+    record({FitEvaluation::Kind::point, 0, residuals_.evaluate(values(z), options_.cancel)});
+    last_z_ = zz, last_ = result_.history.size() - 1;
+    return result_.history.back().evaluation;  // valid until the next evaluation
+  }
+
+  /// The evaluations of the Jacobian's columns (column j at points[j]), on up to
+  /// FitOptions::threads threads, recorded in column order. Interrupted propagates.
+  std::vector<Evaluation> columns(const std::vector<std::vector<double>>& points) {
+    const std::size_t n = points.size();
+    std::vector<Evaluation> out(n);
+    std::vector<std::exception_ptr> errors(n);
+    std::atomic<std::size_t> next{0};
+    const auto work = [&] {
+      for (;;) {
+        const std::size_t j = next.fetch_add(1);
+        if (j >= n) return;
+        try {
+          out[j] = residuals_.evaluate(values(points[j].data()), options_.cancel);
+        } catch (...) {
+          errors[j] = std::current_exception();
+        }
+      }
+    };
+    const std::size_t threads = std::clamp<std::size_t>(options_.threads, 1, n);
+    std::vector<std::thread> pool;
+    for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(work);
+    work();
+    for (auto& t : pool) t.join();
+    for (const auto& e : errors)
+      if (e) std::rethrow_exception(e);
+    for (std::size_t j = 0; j < n; ++j) record({FitEvaluation::Kind::jacobian_column, j, out[j]});
+    return out;
   }
 
   const CalibrationFile& file() const { return file_; }
   bool interrupted = false;
 
  private:
+  void record(FitEvaluation e) {
+    if (!e.evaluation.ok) ++result_.failed_evaluations;
+    result_.history.push_back(std::move(e));
+    if (options_.on_evaluation)
+      options_.on_evaluation(result_.history.size(), result_.history.back());
+  }
+
   const CalibrationFile& file_;
   TargetResiduals residuals_;
   const FitOptions& options_;
@@ -94,7 +128,7 @@ class SimulationCost final : public ceres::CostFunction {
     const auto& file = evaluator_.file();
     const std::size_t n = file.parameters.size(), m = file.targets.size();
     // A copy: the history (and the reference) may move with the next evaluations.
-    const Evaluation centre = evaluator_.at(z, FitEvaluation::Kind::point, 0);
+    const Evaluation centre = evaluator_.at(z);
     if (!centre.ok) return false;
     std::copy(centre.residuals.begin(), centre.residuals.end(), residuals);
     if (!jacobian) return true;
@@ -106,16 +140,18 @@ class SimulationCost final : public ceres::CostFunction {
       return true;
     }
     const double h = file.fit.step;
+    std::vector<double> steps(n);
+    std::vector<std::vector<double>> points(n, zz);
     for (std::size_t j = 0; j < n; ++j) {
       // Forward, or backward where a forward step would leave the box.
-      const double step = zz[j] + h <= 1.0 ? h : -h;
-      const double saved = zz[j];
-      zz[j] = saved + step;
-      const Evaluation& e = evaluator_.at(zz.data(), FitEvaluation::Kind::jacobian_column, j);
-      zz[j] = saved;
-      if (!e.ok) return false;
+      steps[j] = zz[j] + h <= 1.0 ? h : -h;
+      points[j][j] += steps[j];
+    }
+    const std::vector<Evaluation> columns = evaluator_.columns(points);
+    for (std::size_t j = 0; j < n; ++j) {
+      if (!columns[j].ok) return false;
       for (std::size_t i = 0; i < m; ++i)
-        jacobian[i * n + j] = (e.residuals[i] - centre.residuals[i]) / step;
+        jacobian[i * n + j] = (columns[j].residuals[i] - centre.residuals[i]) / steps[j];
     }
     jacobian_z_ = zz;
     jacobian_.assign(jacobian, jacobian + m * n);

@@ -7,9 +7,10 @@
 // linear scale, x = lower (upper / lower)^z on a log scale, so the bounds are the box [0, 1]^n.
 // The Jacobian is a forward difference in z with the step FitSettings::step (a fraction of the
 // range; backward at the upper bound, so no evaluation leaves the bounds): one evaluation per
-// parameter, each a full set of simulations. An evaluation whose loader or simulation fails is
-// a failed step (the cost function returns false: Ceres shrinks the trust region and tries a
-// shorter step), recorded in the history, never a crash; a failure at the start is reported.
+// parameter, each a full set of simulations, the columns on FitOptions::threads threads. An
+// evaluation whose loader or simulation fails is a failed step (the cost function returns false:
+// Ceres shrinks the trust region and tries a shorter step), recorded in the history, never a crash;
+// a failure at the start is reported.
 #include <atomic>
 #include <cstddef>
 #include <functional>
@@ -39,8 +40,11 @@ struct FitEvaluation {
 const char* to_string(FitEvaluation::Kind);
 
 struct FitOptions {
+  /// Threads for the Jacobian's columns (each column's simulations on one thread); the results
+  /// do not depend on it (every evaluation is deterministic: one seed, one stream).
+  int threads = 1;
   const std::atomic<bool>* cancel = nullptr;  ///< Interrupted is thrown when set
-  /// After every evaluation: how many so far and the one just made.
+  /// After every evaluation: how many so far and the one just made (on the calling thread).
   std::function<void(std::size_t count, const FitEvaluation&)> on_evaluation;
 };
 

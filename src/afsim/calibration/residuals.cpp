@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 
 #include "afsim/input/config_loader.hpp"
@@ -22,7 +23,15 @@ Parameters TargetResiduals::parameters_at(const std::vector<double>& x, std::siz
   try {
     return load_parameters(request);
   } catch (const ConfigError& e) {
-    throw CalibrationError(e.what());
+    // A value's range names its [[parameter]] line; a relation between values (theta_min_deg
+    // below theta_max_deg, say) names the base only: then the values come first.
+    const std::string message = e.what();
+    if (message.starts_with(file_.source.string() + ":")) throw CalibrationError(message);
+    std::ostringstream at;
+    at << file_.source.string() << ": at";
+    for (std::size_t j = 0; j < x.size(); ++j)
+      at << (j ? ", " : " ") << file_.parameters[j].key << " = " << x[j];
+    throw CalibrationError(at.str() + ": " + message);
   }
 }
 
