@@ -2,10 +2,15 @@
 // calibrated.toml that `afsim run --config` loads with the estimate, and bad input as one line,
 // exit 2, nothing written.
 #include <gtest/gtest.h>
+#include <signal.h>
 
+#include <chrono>
 #include <filesystem>
+#include <fstream>
+#include <set>
 #include <sstream>
 #include <string>
+#include <thread>
 
 #include "afsim/input/config_loader.hpp"
 #include "afsim/output/csv_cells.hpp"
@@ -114,6 +119,45 @@ TEST_F(CalibrateCli, RefusesAnotherCommandsDirectory) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("holds the outputs of `afsim run`"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(root_ / "fit.csv"));
+}
+
+/// Whether process `pid` catches signal `sig` (Linux: the SigCgt mask of /proc/PID/status).
+bool catches_signal(pid_t pid, int sig) {
+  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
+  for (std::string line; std::getline(status, line);)
+    if (line.rfind("SigCgt:", 0) == 0) {
+      const unsigned long long mask = std::stoull(line.substr(7), nullptr, 16);
+      return (mask >> (sig - 1)) & 1u;
+    }
+  return false;
+}
+
+TEST_F(CalibrateCli, InterruptExits130AndLeavesTheEarlierFit) {
+  std::string long_case = kCalibration;
+  long_case.replace(long_case.find("beats = 20"), 10, "beats = 1000000");
+  write_case(root_, long_case);
+  const auto out = root_ / "out";
+  fs::create_directories(out);
+  write_text(out / "fit.csv", "old\n");
+  write_text(out / "notes.txt", "the user's\n");
+  testing_support::Process p(
+      {"calibrate", (root_ / "cal.toml").string(), "--out", out.string(), "--quiet"}, root_);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (!catches_signal(p.pid(), SIGINT) && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // into the first evaluation
+  const auto t0 = std::chrono::steady_clock::now();
+  ::kill(p.pid(), SIGINT);
+  const auto r = p.wait();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(r.exit_code, 130) << r.err;
+  EXPECT_EQ(r.err, "afsim: interrupted; no output written\n");
+  EXPECT_LT(seconds, 2.0);  // between two beats, not at the end of a million
+  std::set<std::string> names;
+  for (const auto& e : fs::directory_iterator(out)) names.insert(e.path().filename().string());
+  EXPECT_EQ(names, (std::set<std::string>{"fit.csv", "notes.txt"}));
+  EXPECT_EQ(read_text(out / "fit.csv"), "old\n");
 }
 
 }  // namespace

@@ -1,12 +1,14 @@
 #include "afsim/calibration/fit.hpp"
 
 #include <ceres/ceres.h>
+#include <glog/logging.h>
 
 #include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <exception>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <stdexcept>
 #include <thread>
@@ -194,6 +196,11 @@ FitResult fit_calibration(const CalibrationFile& file, const FitOptions& options
     problem.SetParameterLowerBound(z.data(), static_cast<int>(j), 0.0);
     problem.SetParameterUpperBound(z.data(), static_cast<int>(j), 1.0);
   }
+  // Ceres logs through glog, to stderr, whatever logging_type says (e.g. "Terminating: Residual
+  // and Jacobian evaluation failed" when the start fails or a fit is interrupted): afsim reports
+  // those itself, in one line, so glog keeps only its fatal messages.
+  static std::once_flag quiet_glog;
+  std::call_once(quiet_glog, [] { FLAGS_minloglevel = google::GLOG_FATAL; });
   StopWhenInterrupted stop(evaluator);
   ceres::Solver::Options so;
   so.minimizer_type = ceres::TRUST_REGION;
