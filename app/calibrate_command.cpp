@@ -2,16 +2,19 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <memory>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "afsim/calibration/calibration_file.hpp"
 #include "afsim/calibration/calibration_outputs.hpp"
 #include "afsim/calibration/fit.hpp"
+#include "afsim/calibration/uncertainty.hpp"
 #include "afsim/output/atomic_file.hpp"
 #include "afsim/output/output_directory.hpp"
 #include "command_guard.hpp"
@@ -28,9 +31,12 @@ void print_fit(const CalibrationFile& f, const FitResult& r, const std::filesyst
             << " evaluations (" << r.failed_evaluations << " failed), cost " << std::setprecision(4)
             << r.at_start.cost << " -> " << r.at_estimate.cost << " (" << r.termination << ") -> "
             << dir.string() << "\n";
+  std::vector<double> sd(f.parameters.size(), std::nan(""));
+  if (!r.jacobian.empty()) sd = gauss_newton_uncertainty(f, r).sd;
   for (std::size_t j = 0; j < f.parameters.size(); ++j)
     std::cout << "  " << std::left << std::setw(40) << f.parameters[j].key << std::right
-              << std::setw(12) << r.start[j] << " -> " << std::setw(12) << r.estimate[j]
+              << std::setw(12) << r.start[j] << " -> " << std::setw(12) << r.estimate[j] << " +- "
+              << std::setw(10) << sd[j]
               << (near_bound(f.parameters[j], r.estimate[j]) ? "  at a bound" : "") << '\n';
 }
 
@@ -66,6 +72,13 @@ struct CalibrateCommand {
       if (!r.converged)
         std::cerr << "afsim: warning: the fit did not converge (" << r.termination
                   << "): the estimate is the best point found\n";
+      if (!r.jacobian.empty()) {
+        const ParameterUncertainty u = gauss_newton_uncertainty(f, r);
+        if (!u.identifiable)
+          std::cerr << "afsim: warning: the targets do not identify the parameters (condition "
+                    << std::setprecision(3) << u.condition << " > " << kIdentifiableCondition
+                    << "): " << weakest_direction_words(f, u) << '\n';
+      }
       if (!quiet) print_fit(f, r, dir);
     } catch (...) {
       remove_empty_directories(created);
@@ -82,8 +95,8 @@ Command add_calibrate_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "calibrate",
       "Fit parameters of the model to measured targets (a calibration file, docs/calibration.md) "
-      "by bound-constrained Levenberg-Marquardt: fit.csv, parameters.csv, history.csv, "
-      "calibrated.toml");
+      "by bound-constrained Levenberg-Marquardt, with Gauss-Newton SDs: fit.csv, parameters.csv, "
+      "correlation.csv, history.csv, calibrated.toml");
   cmd->add_option("FILE", st->file, "The calibration file (TOML)")->required();
   cmd->add_option("--out", st->out, "Output directory (created if missing)")->capture_default_str();
   cmd->add_option("--threads", st->threads,

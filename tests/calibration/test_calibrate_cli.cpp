@@ -66,7 +66,8 @@ TEST_F(CalibrateCli, WritesTheFitAndAConfigThatReproducesTheEstimate) {
       run_afsim({"calibrate", (root_ / "cal.toml").string(), "--out", out.string()}, root_);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("afsim calibrate: 1 parameters, 1 targets"), std::string::npos) << r.out;
-  for (const char* name : {"fit.csv", "parameters.csv", "history.csv", "calibrated.toml"})
+  for (const char* name :
+       {"fit.csv", "parameters.csv", "correlation.csv", "history.csv", "calibrated.toml"})
     EXPECT_TRUE(fs::is_regular_file(out / name)) << name;
   const auto fit = first_row(out / "fit.csv");
   ASSERT_EQ(fit.size(), 10u);
@@ -74,11 +75,19 @@ TEST_F(CalibrateCli, WritesTheFitAndAConfigThatReproducesTheEstimate) {
   const double fitted = csv::parse_number(fit[7], "fit.csv");
   EXPECT_NEAR(fitted, 62.0, 0.2);  // one parameter for one target: the fit meets it
   const auto parameter = first_row(out / "parameters.csv");
-  ASSERT_EQ(parameter.size(), 7u);
+  ASSERT_EQ(parameter.size(), 10u);
   EXPECT_EQ(parameter[0], "heart.lv.E_active_mmHg_per_ml");
   const double estimate = csv::parse_number(parameter[5], "parameters.csv");
   EXPECT_GT(estimate, 2.42);  // a larger stroke volume needs a stronger ventricle
-  EXPECT_EQ(parameter[6], "no");
+  const double sd = csv::parse_number(parameter[6], "parameters.csv");
+  // One target of SD 2 ml, and SV moves by about 3 ml per mmHg/ml of E_active here: SD ~ 0.7.
+  EXPECT_GT(sd, 0.3);
+  EXPECT_LT(sd, 1.5);
+  EXPECT_NEAR(csv::parse_number(parameter[7], "parameters.csv"), estimate - 1.96 * sd, 1e-4);
+  EXPECT_NEAR(csv::parse_number(parameter[8], "parameters.csv"), estimate + 1.96 * sd, 1e-4);
+  EXPECT_EQ(parameter[9], "no");
+  EXPECT_EQ(first_row(out / "correlation.csv"),
+            (std::vector<std::string>{"heart.lv.E_active_mmHg_per_ml", "1"}));
   ConfigRequest request;
   request.file = out / "calibrated.toml";
   const Parameters p = load_parameters(request);

@@ -10,6 +10,7 @@
 #include "afsim/calibration/calibration_file.hpp"
 #include "afsim/calibration/fit.hpp"
 #include "afsim/calibration/residuals.hpp"
+#include "afsim/calibration/uncertainty.hpp"
 #include "support/temp_dir_fixture.hpp"
 
 namespace afsim {
@@ -103,6 +104,78 @@ TEST_F(CalibrationFit, RecoversKnownParametersFromThePresetsValues) {
   // SV rises with the LV's contractility, and mean arterial pressure with the resistance.
   EXPECT_GT(r.jacobian[0 * 2 + 0], 0.0);
   EXPECT_GT(r.jacobian[1 * 2 + 1], 0.0);
+  std::printf(
+      "known truth: E_active %.6f (truth %.4f), arterioles_R %.6f (truth %.4f), cost "
+      "%.3g -> %.3g, %d iterations, %zu evaluations, %s\n",
+      r.estimate[0], kTrueElastance, r.estimate[1], kTrueResistance, r.at_start.cost,
+      r.at_estimate.cost, r.iterations, r.history.size(), r.termination.c_str());
+}
+
+TEST_F(CalibrationFit, WithNoiseTheIntervalsCoverTheTruth) {
+  CalibrationFile f = small_case(root_);
+  const Evaluation truth = TargetResiduals(f).evaluate({kTrueElastance, kTrueResistance});
+  ASSERT_TRUE(truth.ok) << truth.error;
+  // Measurement errors of a few SDs' size, fixed (so the test is the same everywhere).
+  const double noise_in_sds[] = {0.8, -1.1, 0.5, -0.4};
+  for (std::size_t i = 0; i < f.targets.size(); ++i) {
+    f.targets[i].sd = 0.02 * std::abs(truth.model[i]);
+    f.targets[i].value = truth.model[i] + noise_in_sds[i] * f.targets[i].sd;
+  }
+  const FitResult r = fit_calibration(f);
+  const ParameterUncertainty u = gauss_newton_uncertainty(f, r);
+  ASSERT_FALSE(u.singular);
+  EXPECT_TRUE(u.identifiable);
+  EXPECT_LT(u.condition, 10.0);
+  const double truth_values[] = {kTrueElastance, kTrueResistance};
+  for (std::size_t j = 0; j < 2; ++j) {
+    EXPECT_GT(u.sd[j], 0.0);
+    EXPECT_LT(std::abs(r.estimate[j] - truth_values[j]), 2 * u.sd[j])
+        << f.parameters[j].key << ": " << r.estimate[j] << " +- " << u.sd[j];
+    EXPECT_LT(u.lower95[j], truth_values[j]);
+    EXPECT_GT(u.upper95[j], truth_values[j]);
+  }
+  EXPECT_DOUBLE_EQ(u.correlation[0], 1.0);
+  EXPECT_DOUBLE_EQ(u.correlation[1], u.correlation[2]);
+  std::printf(
+      "noisy known truth: E_active %.4f +- %.4f (truth %.4f), arterioles_R %.4f +- %.4f "
+      "(truth %.4f), correlation %.3f, condition %.3g\n",
+      r.estimate[0], u.sd[0], kTrueElastance, r.estimate[1], u.sd[1], kTrueResistance,
+      u.correlation[1], u.condition);
+}
+
+TEST_F(CalibrationFit, TwoResistancesInSeriesAreNotIdentifiable) {
+  // The systemic arterioles and capillaries lie in series with no compliance between them: the
+  // targets see only their sum, so the data cannot separate them.
+  std::ofstream(root_ / "base.toml") << "base = \"anselmino2015-af\"\n[simulation]\n"
+                                     << "transient_beats = 10\n";
+  std::ofstream(root_ / "cal.toml") << R"(base = "base.toml"
+beats = 20
+seed = 3
+hr_bpm = [75]
+
+[[parameter]]
+key = "systemic.arterioles_R_mmHg_s_per_ml"
+lower = 0.2
+upper = 1.0
+
+[[parameter]]
+key = "systemic.capillaries_R_mmHg_s_per_ml"
+lower = 0.3
+upper = 0.9
+scale = "log"
+
+[[target]]
+index = "P_sas"
+value = 105
+sd = 3
+[[target]]
+index = "SV"
+value = 55
+sd = 3
+)";
+  const CalibrationFile f = load_calibration_file(root_ / "cal.toml");
+  const FitResult r = fit_calibration(f);
+  const ParameterUncertainty u = gauss_newton_uncertainty(f, r);
   // The Jacobian's columns on two threads: the same fit, evaluation for evaluation.
   FitOptions two_threads;
   two_threads.threads = 2;
@@ -113,11 +186,23 @@ TEST_F(CalibrationFit, RecoversKnownParametersFromThePresetsValues) {
     EXPECT_EQ(r2.history[k].kind, r.history[k].kind);
     EXPECT_EQ(r2.history[k].evaluation.residuals, r.history[k].evaluation.residuals);
   }
+  EXPECT_FALSE(u.identifiable);
+  EXPECT_EQ(weakest_direction_words(f, u),
+            "systemic.arterioles_R_mmHg_s_per_ml and systemic.capillaries_R_mmHg_s_per_ml trade "
+            "off: fix or measure one");
+  EXPECT_GT(u.condition, 10 * kIdentifiableCondition);
+  EXPECT_LT(u.correlation[1], -0.999);  // more of one, less of the other: the same sum
+  // The weakest direction moves both, in opposite senses, by about as much.
+  EXPECT_NEAR(std::abs(u.weakest_direction[0]), std::sqrt(0.5), 0.01);
+  EXPECT_NEAR(u.weakest_direction[0], -u.weakest_direction[1], 0.02);
+  // Each SD is wider than the whole range: the data say nothing about either alone.
+  EXPECT_GT(u.sd[0], 0.8);
+  EXPECT_GT(u.sd[1], 0.6);
   std::printf(
-      "known truth: E_active %.6f (truth %.4f), arterioles_R %.6f (truth %.4f), cost "
-      "%.3g -> %.3g, %d iterations, %zu evaluations, %s\n",
-      r.estimate[0], kTrueElastance, r.estimate[1], kTrueResistance, r.at_start.cost,
-      r.at_estimate.cost, r.iterations, r.history.size(), r.termination.c_str());
+      "series resistances: %.4f + %.4f (sum %.4f), SDs %.3f %.3f, condition %.3g, "
+      "correlation %.6f\n",
+      r.estimate[0], r.estimate[1], r.estimate[0] + r.estimate[1], u.sd[0], u.sd[1], u.condition,
+      u.correlation[1]);
 }
 
 TEST_F(CalibrationFit, AFailedEvaluationIsAFailedStepAndTheFitGoesOn) {

@@ -1,8 +1,10 @@
 #include "afsim/calibration/calibration_outputs.hpp"
 
+#include <cmath>
 #include <sstream>
 
 #include "afsim/calibration/residuals.hpp"
+#include "afsim/calibration/uncertainty.hpp"
 #include "afsim/input/config_loader.hpp"
 #include "afsim/output/atomic_file.hpp"
 #include "afsim/output/csv_cells.hpp"
@@ -36,8 +38,8 @@ bool near_bound(const CalibrationParameter& c, double x) {
 }
 
 const std::set<std::string>& calibration_output_names() {
-  static const std::set<std::string> names = {"fit.csv", "parameters.csv", "history.csv",
-                                              "calibrated.toml"};
+  static const std::set<std::string> names = {"fit.csv", "parameters.csv", "correlation.csv",
+                                              "history.csv", "calibrated.toml"};
   return names;
 }
 
@@ -55,14 +57,47 @@ std::string fit_csv(const CalibrationFile& file, const FitResult& r) {
   return os.str();
 }
 
+namespace {
+
+/// The uncertainty at the estimate, or every number nan when the fit made no Jacobian there.
+ParameterUncertainty uncertainty_of(const CalibrationFile& file, const FitResult& r) {
+  if (!r.jacobian.empty()) return gauss_newton_uncertainty(file, r);
+  const std::size_t n = file.parameters.size();
+  const double nan = std::nan("");
+  ParameterUncertainty u;
+  u.sd.assign(n, nan), u.lower95.assign(n, nan), u.upper95.assign(n, nan);
+  u.correlation.assign(n * n, nan), u.weakest_direction.assign(n, nan);
+  u.condition = nan;
+  return u;
+}
+
+}  // namespace
+
 std::string parameters_csv(const CalibrationFile& file, const FitResult& r) {
+  const ParameterUncertainty u = uncertainty_of(file, r);
   std::ostringstream os;
-  os << "key,scale,lower,upper,start,estimate,at_bound\n";
+  os << "key,scale,lower,upper,start,estimate,sd,ci95_lower,ci95_upper,at_bound\n";
   for (std::size_t j = 0; j < file.parameters.size(); ++j) {
     const auto& c = file.parameters[j];
     os << c.key << ',' << to_string(c.scale) << ',' << number(c.lower) << ',' << number(c.upper)
-       << ',' << number(r.start[j]) << ',' << number(r.estimate[j]) << ','
+       << ',' << number(r.start[j]) << ',' << number(r.estimate[j]) << ',' << number(u.sd[j]) << ','
+       << number(u.lower95[j]) << ',' << number(u.upper95[j]) << ','
        << (near_bound(c, r.estimate[j]) ? "yes" : "no") << '\n';
+  }
+  return os.str();
+}
+
+std::string correlation_csv(const CalibrationFile& file, const FitResult& r) {
+  const ParameterUncertainty u = uncertainty_of(file, r);
+  const std::size_t n = file.parameters.size();
+  std::ostringstream os;
+  os << "key";
+  for (const auto& c : file.parameters) os << ',' << c.key;
+  os << '\n';
+  for (std::size_t j = 0; j < n; ++j) {
+    os << file.parameters[j].key;
+    for (std::size_t k = 0; k < n; ++k) os << ',' << number(u.correlation[j * n + k]);
+    os << '\n';
   }
   return os.str();
 }
@@ -100,9 +135,11 @@ void write_calibration_outputs(const std::filesystem::path& dir, const Calibrati
                                const FitResult& result) {
   // Every file's text first, so a failure (of the loader, say) writes nothing.
   const std::string fit = fit_csv(file, result), parameters = parameters_csv(file, result),
+                    correlation = correlation_csv(file, result),
                     history = history_csv(file, result), toml = calibrated_toml(file, result);
   write_file_atomically(dir / "fit.csv", fit);
   write_file_atomically(dir / "parameters.csv", parameters);
+  write_file_atomically(dir / "correlation.csv", correlation);
   write_file_atomically(dir / "history.csv", history);
   write_file_atomically(dir / "calibrated.toml", toml);
 }

@@ -42,8 +42,8 @@ const std::array<Ownership, 5>& ownerships() {
        {"manifest.json", "design.csv", "cases", "cases.csv", "sobol.csv", "sobol.md"},
        false},
       {OutputCommand::calibrate,
-       {"fit.csv", "parameters.csv", "history.csv", "calibrated.toml"},
-       {"fit.csv", "parameters.csv", "history.csv", "calibrated.toml"},
+       {"fit.csv", "parameters.csv", "correlation.csv", "history.csv", "calibrated.toml"},
+       {"fit.csv", "parameters.csv", "correlation.csv", "history.csv", "calibrated.toml"},
        false},
   }};
   return table;
