@@ -2,6 +2,11 @@
 BUILD ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
+# New build directories use Ninja (scripts/install-deps.sh installs ninja-build): it schedules
+# objects, not whole targets, so the test files compile beside the library, and it spends far
+# less time in the build tool than the Makefile generator (BENCHMARKS.md, "CI time"). CMake reads
+# CMAKE_GENERATOR only when it creates a build directory; an existing one keeps its generator.
+export CMAKE_GENERATOR ?= Ninja
 
 .PHONY: all deps build study test test-fast sanitize fuzz bench format format-check clean
 

@@ -5,6 +5,7 @@ set -euo pipefail
 
 PACKAGES=(
   build-essential cmake            # compiler and build system
+  ninja-build                      # the build tool of `make` (Makefile, CMAKE_GENERATOR)
   libsundials-dev                  # CVODES: stiff BDF integrator with root finding
   libeigen3-dev                    # Eigen 3: fixed-size linear algebra of the Rosenbrock method
   libcli11-dev                     # command-line parsing

@@ -35,7 +35,15 @@ foreach(src IN LISTS AFSIM_TEST_SOURCES)
   add_executable(${name} "${src}")
   target_precompile_headers(${name} REUSE_FROM afsim_test_pch)
   list(APPEND AFSIM_TEST_TARGETS ${name})
-  add_dependencies(${name} afsim)
+  # The tests run the program (AFSIM_BINARY), so it is built before them. With Ninja only the
+  # link step waits for it (LINK_DEPENDS), and the test files compile while the library and the
+  # program are still compiling; the Makefile generators order whole targets (add_dependencies),
+  # which keeps every test file waiting for the program's link (BENCHMARKS.md, "CI time").
+  if(CMAKE_GENERATOR MATCHES "Ninja")
+    set_property(TARGET ${name} APPEND PROPERTY LINK_DEPENDS "$<TARGET_FILE:afsim>")
+  else()
+    add_dependencies(${name} afsim)
+  endif()
   if(AFSIM_SANITIZE)
     add_test(NAME ${name} COMMAND ${name} --gtest_brief=1)
     set_tests_properties(${name} PROPERTIES LABELS "${label}")
