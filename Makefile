@@ -36,10 +36,14 @@ test-fast: build
 ## Unit tests under AddressSanitizer + UndefinedBehaviorSanitizer. Compiled with clang
 ## (SANITIZE_CXX), which builds this configuration in about 30 % less time than GCC; the normal
 ## build stays GCC's, so both compilers' -Werror warnings are checked (BENCHMARKS.md, "CI time").
+## Linked with lld (SANITIZE_LDFLAGS; Debian lld, scripts/install-deps.sh): an ASan test executable
+## takes GNU ld about 0.7 s of CPU to link and lld 0.3 s, for 46 executables.
 SANITIZE_CXX ?= /usr/bin/clang++
+SANITIZE_LDFLAGS ?= -fuse-ld=lld
 sanitize: deps
 	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Sanitize -DCMAKE_CXX_FLAGS_SANITIZE="-O1 -g1" \
-	  -DCMAKE_CXX_COMPILER=$(SANITIZE_CXX) -DAFSIM_SANITIZE=ON -DAFSIM_BUILD_BENCH=OFF
+	  -DCMAKE_CXX_COMPILER=$(SANITIZE_CXX) -DCMAKE_EXE_LINKER_FLAGS="$(SANITIZE_LDFLAGS)" \
+	  -DAFSIM_SANITIZE=ON -DAFSIM_BUILD_BENCH=OFF
 	cmake --build build-asan -j $(JOBS)
 	cd build-asan && ctest --output-on-failure -j $(JOBS) -LE fidelity
 

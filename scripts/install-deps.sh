@@ -18,6 +18,7 @@ PACKAGES=(
   clang clang-format               # sanitizer/fuzz builds and formatting checks
   clang-14 libclang-rt-14-dev      # /usr/bin/clang++ of `make fuzz` and its libFuzzer/ASan/UBSan
                                    # runtime (only a Recommends of clang-14, so named here)
+  lld                              # the linker of `make sanitize` (Makefile SANITIZE_LDFLAGS)
   pybind11-dev                     # the Python module afsim (python/, docs/python.md)
   python3-dev                      # Python.h and the extension suffix for that module
   python3-numpy                    # arrays of the module (beats, traces, RR series)
