@@ -77,7 +77,9 @@ if(AFSIM_BUILD_TESTS)
       add_test(NAME python_${name}
         COMMAND "${Python3_EXECUTABLE}" -m pytest "${t}" -q -p no:cacheprovider
         WORKING_DIRECTORY "${CMAKE_BINARY_DIR}")
-      set_tests_properties(python_${name} PROPERTIES LABELS python
+      # COST: the Python tests take 3-13 s each, so `ctest -j` starts them first rather than
+      # last, their place in the order of registration (BENCHMARKS.md, "CI time").
+      set_tests_properties(python_${name} PROPERTIES LABELS python COST 10
         ENVIRONMENT "PYTHONPATH=${AFSIM_PYTHON_DIR};PYTHONDONTWRITEBYTECODE=1;MPLBACKEND=Agg;AFSIM_BINARY=$<TARGET_FILE:afsim>;AFSIM_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
     endforeach()
   endif()

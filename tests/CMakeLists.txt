@@ -44,11 +44,25 @@ foreach(src IN LISTS AFSIM_TEST_SOURCES)
   else()
     add_dependencies(${name} afsim)
   endif()
+  # `ctest -j` starts the tests of highest COST first; without timings of an earlier run (a
+  # clean clone, as in CI) the others go in the order they are registered here. The longest
+  # start first, so that the last one to finish is a short one (BENCHMARKS.md, "CI time"):
+  # under the sanitizers the executables that run whole simulations or the program (regression
+  # about 18 s of CPU, the app, study, figures and sweep ones up to 10 s each); in the normal
+  # build the fidelity test (2 s unloaded; the Python tests have a COST in python/CMakeLists.txt).
+  set(cost 0)
+  if(AFSIM_SANITIZE AND label STREQUAL "regression")
+    set(cost 30)
+  elseif(AFSIM_SANITIZE AND label MATCHES "^(app|study|figures|sweep)$")
+    set(cost 10)
+  elseif(label STREQUAL "fidelity")
+    set(cost 30)
+  endif()
   if(AFSIM_SANITIZE)
     add_test(NAME ${name} COMMAND ${name} --gtest_brief=1)
-    set_tests_properties(${name} PROPERTIES LABELS "${label}")
+    set_tests_properties(${name} PROPERTIES LABELS "${label}" COST ${cost})
   else()
-    gtest_discover_tests(${name} PROPERTIES LABELS "${label}" DISCOVERY_TIMEOUT 60)
+    gtest_discover_tests(${name} PROPERTIES LABELS "${label}" COST ${cost} DISCOVERY_TIMEOUT 60)
   endif()
 endforeach()
 foreach(target IN LISTS AFSIM_TEST_TARGETS)
