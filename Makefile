@@ -34,8 +34,9 @@ test-fast: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) -LE fidelity
 
 ## Unit tests under AddressSanitizer + UndefinedBehaviorSanitizer. Compiled with clang
-## (SANITIZE_CXX), which builds this configuration in about 30 % less time than GCC; the normal
-## build stays GCC's, so both compilers' -Werror warnings are checked (BENCHMARKS.md, "CI time").
+## (SANITIZE_CXX), which compiles the instrumented library in 16 % less CPU time than GCC 12
+## (132 s vs 157 s); the normal build stays GCC's, so both compilers' -Werror warnings are
+## checked (BENCHMARKS.md, "CI time").
 ## Linked with lld (SANITIZE_LDFLAGS; Debian lld, scripts/install-deps.sh): an ASan test executable
 ## takes GNU ld about 0.7 s of CPU to link and lld 0.3 s, for 46 executables.
 SANITIZE_CXX ?= /usr/bin/clang++

@@ -21,8 +21,9 @@ target_precompile_headers(afsim_test_pch PRIVATE
 
 # One executable per test file. The normal build registers each GoogleTest test as a CTest test
 # (gtest_discover_tests). The sanitizer build registers each executable as one CTest test
-# instead: a sanitized process takes about 0.1 s to start and exit, and there are ~460 tests in
-# 45 executables. It also skips the fidelity tests, which `make sanitize` does not run.
+# instead: a sanitized process takes about 0.1 s to start and exit, and there are 473 tests in
+# 45 executables (each runs all of its tests; a failure prints the failing test's output). It
+# also skips the fidelity tests, which `make sanitize` does not run (-LE fidelity).
 file(GLOB_RECURSE AFSIM_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*/test_*.cpp")
 set(AFSIM_TEST_TARGETS afsim_test_pch)
 foreach(src IN LISTS AFSIM_TEST_SOURCES)
