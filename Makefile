@@ -2,6 +2,11 @@
 BUILD ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
+# New build directories use Ninja (scripts/install-deps.sh installs ninja-build): it schedules
+# objects, not whole targets, so the test files compile beside the library, and it spends far
+# less time in the build tool than the Makefile generator (BENCHMARKS.md, "CI time"). CMake reads
+# CMAKE_GENERATOR only when it creates a build directory; an existing one keeps its generator.
+export CMAKE_GENERATOR ?= Ninja
 
 .PHONY: all deps build study test test-fast sanitize fuzz bench format format-check clean
 
@@ -29,12 +34,17 @@ test-fast: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) -LE fidelity
 
 ## Unit tests under AddressSanitizer + UndefinedBehaviorSanitizer. Compiled with clang
-## (SANITIZE_CXX), which builds this configuration in about 30 % less time than GCC; the normal
-## build stays GCC's, so both compilers' -Werror warnings are checked (BENCHMARKS.md, "CI time").
+## (SANITIZE_CXX), which compiles the instrumented library in 16 % less CPU time than GCC 12
+## (132 s vs 157 s); the normal build stays GCC's, so both compilers' -Werror warnings are
+## checked (BENCHMARKS.md, "CI time").
+## Linked with lld (SANITIZE_LDFLAGS; Debian lld, scripts/install-deps.sh): an ASan test executable
+## takes GNU ld about 0.7 s of CPU to link and lld 0.3 s, for 46 executables.
 SANITIZE_CXX ?= /usr/bin/clang++
+SANITIZE_LDFLAGS ?= -fuse-ld=lld
 sanitize: deps
 	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Sanitize -DCMAKE_CXX_FLAGS_SANITIZE="-O1 -g1" \
-	  -DCMAKE_CXX_COMPILER=$(SANITIZE_CXX) -DAFSIM_SANITIZE=ON -DAFSIM_BUILD_BENCH=OFF
+	  -DCMAKE_CXX_COMPILER=$(SANITIZE_CXX) -DCMAKE_EXE_LINKER_FLAGS="$(SANITIZE_LDFLAGS)" \
+	  -DAFSIM_SANITIZE=ON -DAFSIM_BUILD_BENCH=OFF
 	cmake --build build-asan -j $(JOBS)
 	cd build-asan && ctest --output-on-failure -j $(JOBS) -LE fidelity
 

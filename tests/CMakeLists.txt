@@ -21,8 +21,9 @@ target_precompile_headers(afsim_test_pch PRIVATE
 
 # One executable per test file. The normal build registers each GoogleTest test as a CTest test
 # (gtest_discover_tests). The sanitizer build registers each executable as one CTest test
-# instead: a sanitized process takes about 0.1 s to start and exit, and there are ~460 tests in
-# 45 executables. It also skips the fidelity tests, which `make sanitize` does not run.
+# instead: a sanitized process takes about 0.1 s to start and exit, and there are 473 tests in
+# 45 executables (each runs all of its tests; a failure prints the failing test's output). It
+# also skips the fidelity tests, which `make sanitize` does not run (-LE fidelity).
 file(GLOB_RECURSE AFSIM_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*/test_*.cpp")
 set(AFSIM_TEST_TARGETS afsim_test_pch)
 foreach(src IN LISTS AFSIM_TEST_SOURCES)
@@ -35,12 +36,34 @@ foreach(src IN LISTS AFSIM_TEST_SOURCES)
   add_executable(${name} "${src}")
   target_precompile_headers(${name} REUSE_FROM afsim_test_pch)
   list(APPEND AFSIM_TEST_TARGETS ${name})
-  add_dependencies(${name} afsim)
+  # The tests run the program (AFSIM_BINARY), so it is built before them. With Ninja only the
+  # link step waits for it (LINK_DEPENDS), and the test files compile while the library and the
+  # program are still compiling; the Makefile generators order whole targets (add_dependencies),
+  # which keeps every test file waiting for the program's link (BENCHMARKS.md, "CI time").
+  if(CMAKE_GENERATOR MATCHES "Ninja")
+    set_property(TARGET ${name} APPEND PROPERTY LINK_DEPENDS "$<TARGET_FILE:afsim>")
+  else()
+    add_dependencies(${name} afsim)
+  endif()
+  # `ctest -j` starts the tests of highest COST first; without timings of an earlier run (a
+  # clean clone, as in CI) the others go in the order they are registered here. The longest
+  # start first, so that the last one to finish is a short one (BENCHMARKS.md, "CI time"):
+  # under the sanitizers the executables that run whole simulations or the program (regression
+  # about 18 s of CPU, the app, study, figures and sweep ones up to 10 s each); in the normal
+  # build the fidelity test (2 s unloaded; the Python tests have a COST in python/CMakeLists.txt).
+  set(cost 0)
+  if(AFSIM_SANITIZE AND label STREQUAL "regression")
+    set(cost 30)
+  elseif(AFSIM_SANITIZE AND label MATCHES "^(app|study|figures|sweep)$")
+    set(cost 10)
+  elseif(label STREQUAL "fidelity")
+    set(cost 30)
+  endif()
   if(AFSIM_SANITIZE)
     add_test(NAME ${name} COMMAND ${name} --gtest_brief=1)
-    set_tests_properties(${name} PROPERTIES LABELS "${label}")
+    set_tests_properties(${name} PROPERTIES LABELS "${label}" COST ${cost})
   else()
-    gtest_discover_tests(${name} PROPERTIES LABELS "${label}" DISCOVERY_TIMEOUT 60)
+    gtest_discover_tests(${name} PROPERTIES LABELS "${label}" COST ${cost} DISCOVERY_TIMEOUT 60)
   endif()
 endforeach()
 foreach(target IN LISTS AFSIM_TEST_TARGETS)
