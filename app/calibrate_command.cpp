@@ -51,8 +51,11 @@ struct CalibrateCommand {
     // Inputs are checked before the output directory exists (no directory for a bad input).
     const CalibrationFile f = load_calibration_file(file);
     const std::filesystem::path dir(out);
-    claim_output_directory(dir, OutputCommand::calibrate, force);
     const auto created = prepare_output_directory(dir);
+    // One writer at a time (the kernel releases the lock however this process ends), then
+    // whose outputs the directory holds (claimed before anything in it changes).
+    const OutputDirectoryLock lock(dir);
+    claim_output_directory(dir, OutputCommand::calibrate, force);
     try {
       FitOptions options;
       options.cancel = &cancel_flag();

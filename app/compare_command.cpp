@@ -97,8 +97,11 @@ struct CompareCommand {
     // Inputs are checked before the output directory exists (no directory for a bad input).
     with_sinus_rhythm(req.base);
     if (!no_figures) require_gnuplot_before_simulating("add --no-figures");
-    claim_output_directory(dir, OutputCommand::compare, force);
     const auto created = prepare_output_directory(dir);
+    // One writer at a time (the kernel releases the lock however this process ends), then
+    // whose outputs the directory holds (claimed before anything in it changes).
+    const OutputDirectoryLock lock(dir);
+    claim_output_directory(dir, OutputCommand::compare, force);
     req.out = dir;
     try {
       std::vector<std::string> labels = heart_rate_labels(hrs, "AF ");

@@ -73,8 +73,11 @@ struct RunCommand {
     const std::int64_t traced = trace_beats.value_or(figures ? kFigureTraceBeats : 0);
     if (figures) require_gnuplot_before_simulating("leave out --figures");
     const std::filesystem::path dir(out);
-    claim_output_directory(dir, OutputCommand::run, force);
     const auto created = prepare_output_directory(dir);
+    // One writer at a time (the kernel releases the lock however this process ends), then
+    // whose outputs the directory holds (claimed before anything in it changes).
+    const OutputDirectoryLock lock(dir);
+    claim_output_directory(dir, OutputCommand::run, force);
     try {
       BeatsCsvWriter beats(dir / "beats.csv", p);
       std::unique_ptr<TraceCsvWriter> trace;

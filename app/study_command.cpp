@@ -66,8 +66,11 @@ struct StudyCommand {
       throw ConfigError("--trace-beats 0 leaves figures 2b and 3b without data: add --no-figures");
     if (!no_figures) require_gnuplot_before_simulating("add --no-figures");
     const std::filesystem::path dir(out);
-    claim_output_directory(dir, OutputCommand::study, force);
     const auto created = prepare_output_directory(dir);
+    // One writer at a time (the kernel releases the lock however this process ends), then
+    // whose outputs the directory holds (claimed before anything in it changes).
+    const OutputDirectoryLock lock(dir);
+    claim_output_directory(dir, OutputCommand::study, force);
     try {
       StudyRequest req;
       req.base = base;

@@ -841,6 +841,56 @@ RunResult interrupt_long_run(const fs::path& out, const fs::path& root, int sig)
                                 root, sig);
 }
 
+/// Whether `dir` holds the temporary of beats.csv (AtomicFile's ".beats.csv.tmp-*"): the run is
+/// past its output-directory lock and simulating.
+bool writing_beats(const fs::path& dir) {
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    if (e.path().filename().string().rfind(".beats.csv.tmp", 0) == 0) return true;
+  return false;
+}
+
+// One writer per output directory (output/output_directory.hpp, OutputDirectoryLock): a second
+// command into a directory being written exits 2 naming the writer and changes nothing; a
+// writer killed with SIGKILL leaves no stale lock.
+TEST_F(CliBadInput, SecondWriterOfAnOutputDirectoryIsRefused) {
+  const fs::path out = root_ / "out";
+  fs::create_directories(out);
+  write_text(out / "notes.txt", "mine\n");
+  {
+    Process first(
+        {"run", "--beats", "1000000", "--transient", "0", "--quiet", "--out", out.string()}, root_);
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    while (!writing_beats(out) && std::chrono::steady_clock::now() < deadline)
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    ASSERT_TRUE(writing_beats(out)) << "the first run did not start writing";
+    const auto before = listing(out);
+    for (const std::vector<std::string>& second :
+         {std::vector<std::string>{"run", "--beats", "2", "--transient", "0", "--quiet"},
+          std::vector<std::string>{"study", "--hr", "75", "--beats", "2", "--transient", "0",
+                                   "--quiet", "--no-figures", "--force"}}) {
+      std::vector<std::string> args = second;
+      args.insert(args.end(), {"--out", out.string()});
+      const RunResult r = run_afsim(args, root_);
+      EXPECT_EQ(r.exit_code, 2) << join(args) << ": " << r.err;
+      const std::string line = single_line(r.err, join(args));
+      EXPECT_NE(line.find(out.string() + " is being written by another afsim (pid " +
+                          std::to_string(first.pid()) + ")"),
+                std::string::npos)
+          << line;
+      EXPECT_EQ(listing(out), before) << join(args);
+    }
+    ::kill(first.pid(), SIGKILL);
+    first.wait();
+  }
+  // The kernel released the killed writer's lock: the next run writes.
+  const RunResult after = run_afsim(
+      {"run", "--beats", "2", "--transient", "0", "--quiet", "--out", out.string()}, root_);
+  EXPECT_EQ(after.exit_code, 0) << after.err;
+  EXPECT_TRUE(fs::exists(out / "beats.csv"));
+  EXPECT_EQ(read_text(out / "notes.txt"), "mine\n");
+}
+
 TEST_F(CliBadInput, InterruptLeavesNoOutputAndExits130) {
   const fs::path out = root_ / "out";
   fs::create_directories(out);

@@ -1,7 +1,16 @@
 #include "afsim/output/output_directory.hpp"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <array>
+#include <cerrno>
 #include <charconv>
+#include <cstring>
+#include <fstream>
+#include <sstream>
 #include <string_view>
 #include <system_error>
 #include <vector>
@@ -84,7 +93,44 @@ void remove_entry(const fs::path& entry) {
   if (ec) throw OutputError(entry.string() + ": cannot remove the earlier output: " + ec.message());
 }
 
+/// The pid holding a flock on the inode of `st` (from /proc/locks), or 0 if none is listed.
+long flock_holder(const struct stat& st) {
+  std::ifstream locks("/proc/locks");
+  const std::string device_inode = ":" + std::to_string(st.st_ino);
+  for (std::string line; std::getline(locks, line);) {
+    // "1: FLOCK  ADVISORY  WRITE 12345 08:01:393220 0 EOF"
+    std::istringstream in(line);
+    std::string id, type, mode, access, pid, where;
+    if (!(in >> id >> type >> mode >> access >> pid >> where) || type != "FLOCK") continue;
+    if (where.size() > device_inode.size() &&
+        where.compare(where.size() - device_inode.size(), device_inode.size(), device_inode) == 0)
+      return std::strtol(pid.c_str(), nullptr, 10);
+  }
+  return 0;
+}
+
 }  // namespace
+
+OutputDirectoryLock::OutputDirectoryLock(const fs::path& dir) {
+  fd_ = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd_ < 0)
+    throw OutputError(dir.string() + ": cannot open the output directory: " + std::strerror(errno));
+  if (::flock(fd_, LOCK_EX | LOCK_NB) == 0) return;
+  const int err = errno;
+  struct stat st {};
+  const long pid = err == EWOULDBLOCK && ::fstat(fd_, &st) == 0 ? flock_holder(st) : 0;
+  ::close(fd_);
+  fd_ = -1;
+  if (err != EWOULDBLOCK)
+    throw OutputError(dir.string() + ": cannot lock the output directory: " + std::strerror(err));
+  throw OutputError(dir.string() + " is being written by another afsim" +
+                    (pid > 0 ? " (pid " + std::to_string(pid) + ")" : std::string()) +
+                    ": wait for it to finish, or choose another --out");
+}
+
+OutputDirectoryLock::~OutputDirectoryLock() {
+  if (fd_ >= 0) ::close(fd_);  // closing the last descriptor releases the lock
+}
 
 const char* to_string(OutputCommand c) {
   switch (c) {

@@ -9,7 +9,7 @@
 // trace.csv from a traced run before, a study's hr_110/ from a study at other rates, every
 // earlier figures/, which is drawn anew or not at all; with --force another command's files), so
 // what the directory holds is exactly this command's outputs. A command whose simulation fails
-// removes nothing. (Two commands writing one directory at the same time is not covered here.)
+// removes nothing. Two commands at the same time: OutputDirectoryLock below.
 #include <filesystem>
 #include <optional>
 #include <set>
@@ -31,6 +31,22 @@ std::optional<OutputCommand> outputs_in(const std::filesystem::path& dir);
 /// Throws OutputError ("DIR holds the outputs of `afsim study` (table1.csv): ...") when `dir`
 /// holds the outputs of a command other than `command` and `force` is false.
 void claim_output_directory(const std::filesystem::path& dir, OutputCommand command, bool force);
+
+/// One writer per output directory: an exclusive flock(2) on the directory itself, held for the
+/// life of the object and released by the kernel when the process ends however it ends (so a
+/// killed run leaves no stale lock, and no lock file is left in the directory). Taken after the
+/// directory exists and before anything in it changes; a second writer gets OutputError "DIR is
+/// being written by another afsim (pid N)" (exit 2) and changes nothing.
+class OutputDirectoryLock {
+ public:
+  explicit OutputDirectoryLock(const std::filesystem::path& dir);
+  ~OutputDirectoryLock();
+  OutputDirectoryLock(const OutputDirectoryLock&) = delete;
+  OutputDirectoryLock& operator=(const OutputDirectoryLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
 
 /// Before `command` commits `written` (entry names directly under dir: "beats.csv",
 /// "hr_75", ...; never "figures", which is drawn anew): removes every entry that an afsim command
