@@ -32,6 +32,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
+using afsim::testing_support::catches_signal;
 using afsim::testing_support::Process;
 using afsim::testing_support::read_text;
 using afsim::testing_support::run_afsim;
@@ -804,16 +805,6 @@ TEST_F(CliBadInput, SimulationFailureRemovesCreatedParentDirectories) {
 
 /// Starts a long command writing into `out`, waits until it is simulating, sends `sig`;
 /// returns the result. `seconds_to_exit` receives the time from the signal to the exit.
-/// Whether process `pid` catches signal `sig` (Linux: the SigCgt mask of /proc/PID/status).
-bool catches_signal(pid_t pid, int sig) {
-  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
-  for (std::string line; std::getline(status, line);)
-    if (line.rfind("SigCgt:", 0) == 0) {
-      const unsigned long long mask = std::stoull(line.substr(7), nullptr, 16);
-      return (mask >> (sig - 1)) & 1u;
-    }
-  return false;
-}
 
 RunResult interrupt_long_command(std::vector<std::string> args, const fs::path& out,
                                  const fs::path& root, int sig, double* seconds_to_exit = nullptr) {

@@ -21,6 +21,7 @@ namespace afsim {
 namespace {
 
 namespace fs = std::filesystem;
+using testing_support::catches_signal;
 using testing_support::read_text;
 using testing_support::run_afsim;
 using testing_support::write_text;
@@ -128,17 +129,6 @@ TEST_F(CalibrateCli, RefusesAnotherCommandsDirectory) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("holds the outputs of `afsim run`"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(root_ / "fit.csv"));
-}
-
-/// Whether process `pid` catches signal `sig` (Linux: the SigCgt mask of /proc/PID/status).
-bool catches_signal(pid_t pid, int sig) {
-  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
-  for (std::string line; std::getline(status, line);)
-    if (line.rfind("SigCgt:", 0) == 0) {
-      const unsigned long long mask = std::stoull(line.substr(7), nullptr, 16);
-      return (mask >> (sig - 1)) & 1u;
-    }
-  return false;
 }
 
 TEST_F(CalibrateCli, InterruptExits130AndLeavesTheEarlierFit) {

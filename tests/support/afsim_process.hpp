@@ -100,4 +100,16 @@ inline RunResult run_afsim(const std::vector<std::string>& args, const fs::path&
   return p.wait();
 }
 
+/// Whether process `pid` catches signal `sig` (Linux: the SigCgt mask of /proc/PID/status), so
+/// a test sends its signal only once the handler is in place.
+inline bool catches_signal(pid_t pid, int sig) {
+  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
+  for (std::string line; std::getline(status, line);)
+    if (line.rfind("SigCgt:", 0) == 0) {
+      const unsigned long long mask = std::stoull(line.substr(7), nullptr, 16);
+      return (mask >> (sig - 1)) & 1u;
+    }
+  return false;
+}
+
 }  // namespace afsim::testing_support
