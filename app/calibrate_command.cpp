@@ -2,11 +2,14 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <optional>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -14,6 +17,7 @@
 #include "afsim/calibration/calibration_file.hpp"
 #include "afsim/calibration/calibration_outputs.hpp"
 #include "afsim/calibration/fit.hpp"
+#include "afsim/calibration/multistart.hpp"
 #include "afsim/calibration/uncertainty.hpp"
 #include "afsim/output/atomic_file.hpp"
 #include "afsim/output/output_directory.hpp"
@@ -25,20 +29,57 @@ namespace afsim::app {
 
 namespace {
 
-void print_fit(const CalibrationFile& f, const FitResult& r, const std::filesystem::path& dir) {
+void print_fit(const CalibrationFile& f, const MultistartResult& m,
+               const std::filesystem::path& dir) {
+  const FitResult& r = m.best_fit();
   std::cout << "afsim calibrate: " << f.parameters.size() << " parameters, " << f.targets.size()
-            << " targets, " << r.iterations << " iterations, " << r.history.size()
-            << " evaluations (" << r.failed_evaluations << " failed), cost " << std::setprecision(4)
-            << r.at_start.cost << " -> " << r.at_estimate.cost << " (" << r.termination << ") -> "
-            << dir.string() << "\n";
-  std::vector<double> sd(f.parameters.size(), std::nan(""));
-  if (!r.jacobian.empty()) sd = gauss_newton_uncertainty(f, r).sd;
+            << " targets";
+  if (m.starts.size() > 1)
+    std::cout << ", best of " << m.starts.size() << " starts (start " << m.best + 1 << ")";
+  std::cout << ", " << r.iterations << " iterations, " << r.history.size() << " evaluations ("
+            << r.failed_evaluations << " failed), cost " << std::setprecision(4) << r.at_start.cost
+            << " -> " << r.at_estimate.cost << " (" << r.termination << "), "
+            << std::setprecision(3) << m.wall_seconds << " s -> " << dir.string() << "\n"
+            << std::setprecision(4);
   for (std::size_t j = 0; j < f.parameters.size(); ++j)
     std::cout << "  " << std::left << std::setw(40) << f.parameters[j].key << std::right
               << std::setw(12) << r.start[j] << " -> " << std::setw(12) << r.estimate[j] << " +- "
-              << std::setw(10) << sd[j]
-              << (near_bound(f.parameters[j], r.estimate[j]) ? "  at a bound" : "") << '\n';
+              << std::setw(10) << m.uncertainty.sd[j]
+              << (m.uncertainty.at_bound[j] ? "  at a bound" : "") << '\n';
 }
+
+/// "[afsim calibrate] start 2/5  evaluation 14  cost 0.2100  elapsed 12 s" on stderr, redrawn
+/// at most every 250 ms.
+class CalibrationProgress {
+ public:
+  CalibrationProgress(std::size_t starts, bool enabled) : starts_(starts), enabled_(enabled) {}
+  void update(std::size_t start, std::size_t count, const FitEvaluation& e) {
+    if (!enabled_) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (e.evaluation.ok && (!best_ || e.evaluation.cost < *best_)) best_ = e.evaluation.cost;
+    if (drawn_ && now - last_ < std::chrono::milliseconds(250)) return;
+    last_ = now, drawn_ = true;
+    std::ostringstream os;
+    os << "\r[afsim calibrate] ";
+    if (starts_ > 1) os << "start " << start + 1 << '/' << starts_ << "  ";
+    os << "evaluation " << count << "  "
+       << (e.evaluation.ok ? "cost " + std::to_string(e.evaluation.cost) : std::string("failed"));
+    if (best_) os << "  best " << std::to_string(*best_);
+    os << "  elapsed " << std::chrono::duration_cast<std::chrono::seconds>(now - t0_).count()
+       << " s    ";
+    std::cerr << os.str() << std::flush;
+  }
+  void finish() {
+    if (drawn_) std::cerr << '\n';
+  }
+
+ private:
+  std::size_t starts_;
+  bool enabled_;
+  bool drawn_ = false;
+  std::optional<double> best_;
+  std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now(), last_{};
+};
 
 struct CalibrateCommand {
   std::string file;
@@ -46,6 +87,8 @@ struct CalibrateCommand {
   bool quiet = false;
   bool force = false;
   int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  int starts = 1;
+  int posterior_samples = 0;
 
   int execute() {
     // Inputs are checked before the output directory exists (no directory for a bad input).
@@ -57,31 +100,46 @@ struct CalibrateCommand {
     const OutputDirectoryLock lock(dir);
     claim_output_directory(dir, OutputCommand::calibrate, force);
     try {
-      FitOptions options;
+      MultistartOptions options;
       options.cancel = &cancel_flag();
       options.threads = threads;
-      const bool progress = !quiet && ::isatty(2);
-      if (progress)
-        options.on_evaluation = [](std::size_t count, const FitEvaluation& e) {
-          std::cerr << "\r[afsim calibrate] evaluation " << count << ": "
-                    << (e.evaluation.ok ? "cost " + std::to_string(e.evaluation.cost)
-                                        : std::string("failed"))
-                    << "        " << std::flush;
-        };
-      const FitResult r = fit_calibration(f, options);
-      if (progress) std::cerr << '\n';
-      remove_stale_outputs(dir, OutputCommand::calibrate, force, calibration_output_names());
-      write_calibration_outputs(dir, f, r);
-      if (!r.converged)
-        std::cerr << "afsim: warning: the fit did not converge (" << r.termination
-                  << "): the estimate is the best point found\n";
-      if (!r.jacobian.empty()) {
-        const ParameterUncertainty u = gauss_newton_uncertainty(f, r);
-        if (!u.identifiable)
-          std::cerr << "afsim: warning: the targets do not identify the parameters (condition "
-                    << std::setprecision(3) << u.condition << " > " << kIdentifiableCondition
-                    << "): " << weakest_direction_words(f, u) << '\n';
+      options.starts = static_cast<std::size_t>(starts);
+      CalibrationProgress progress(options.starts, !quiet && ::isatty(2));
+      options.on_evaluation = [&](std::size_t s, std::size_t count, const FitEvaluation& e) {
+        progress.update(s, count, e);
+      };
+      MultistartResult r;
+      try {
+        r = fit_from_starts(f, options);
+      } catch (...) {
+        progress.finish();
+        throw;
       }
+      progress.finish();
+      CalibrationRunInfo info;
+      info.threads = threads;
+      info.posterior_samples = static_cast<std::size_t>(posterior_samples);
+      remove_stale_outputs(dir, OutputCommand::calibrate, force, calibration_output_names());
+      write_calibration_outputs(dir, f, r, info);
+      const FitResult& best = r.best_fit();
+      for (std::size_t s = 0; s < r.starts.size(); ++s)
+        if (r.starts[s].failed)
+          std::cerr << "afsim: warning: start " << s + 1
+                    << " failed: " << r.starts[s].fit.termination << '\n';
+      if (!best.converged)
+        std::cerr << "afsim: warning: the fit did not converge (" << best.termination
+                  << "): the estimate is the best point found\n";
+      if (!std::isnan(r.uncertainty.condition) && !r.uncertainty.identifiable)
+        std::cerr << "afsim: warning: the targets do not identify the parameters (condition "
+                  << std::setprecision(3) << r.uncertainty.condition << " > "
+                  << kIdentifiableCondition << "): " << weakest_direction_words(f, r.uncertainty)
+                  << '\n';
+      for (std::size_t j = 0; j < f.parameters.size(); ++j)
+        if (r.uncertainty.at_bound[j])
+          std::cerr << "afsim: warning: " << f.parameters[j].key << " = " << best.estimate[j]
+                    << " is at a bound of [" << f.parameters[j].lower << ", "
+                    << f.parameters[j].upper
+                    << "]: its interval is one-sided; widen the bounds or fix it\n";
       if (!quiet) print_fit(f, r, dir);
     } catch (...) {
       remove_empty_directories(created);
@@ -98,14 +156,23 @@ Command add_calibrate_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "calibrate",
       "Fit parameters of the model to measured targets (a calibration file, docs/calibration.md) "
-      "by bound-constrained Levenberg-Marquardt, with Gauss-Newton SDs: fit.csv, parameters.csv, "
-      "correlation.csv, history.csv, calibrated.toml");
+      "by bound-constrained Levenberg-Marquardt, with Gauss-Newton SDs: fit.csv, fit.md, "
+      "parameters.csv, correlation.csv, starts.csv, history.csv, summary.json, calibrated.toml");
   cmd->add_option("FILE", st->file, "The calibration file (TOML)")->required();
   cmd->add_option("--out", st->out, "Output directory (created if missing)")->capture_default_str();
   cmd->add_option("--threads", st->threads,
                   "Jacobian columns simulated in parallel (default: all cores); the results do "
                   "not depend on it")
       ->check(whole_number_in(1, kMaxThreads));
+  cmd->add_option("--starts", st->starts,
+                  "Fits from the file's start and K - 1 Latin-hypercube points inside the "
+                  "bounds; the best is kept, every start reported (starts.csv)")
+      ->check(whole_number_in(1, 1000))
+      ->capture_default_str();
+  cmd->add_option("--posterior-samples", st->posterior_samples,
+                  "Also write samples.csv: N parameter sets drawn from the fit's Laplace "
+                  "approximation, a design for afsim sweep --design")
+      ->check(whole_number_in(1, 1000000));
   cmd->add_flag("--quiet", st->quiet, "Print only errors and warnings (no progress, no summary)");
   cmd->add_flag("--force", st->force,
                 "Replace the outputs of another afsim command (run, study, ...) in --out");

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 #include <string>
@@ -14,6 +15,7 @@
 
 #include "afsim/input/config_loader.hpp"
 #include "afsim/output/csv_cells.hpp"
+#include "afsim/sweep/design.hpp"
 #include "support/afsim_process.hpp"
 #include "support/temp_dir_fixture.hpp"
 
@@ -67,9 +69,10 @@ TEST_F(CalibrateCli, WritesTheFitAndAConfigThatReproducesTheEstimate) {
       run_afsim({"calibrate", (root_ / "cal.toml").string(), "--out", out.string()}, root_);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("afsim calibrate: 1 parameters, 1 targets"), std::string::npos) << r.out;
-  for (const char* name :
-       {"fit.csv", "parameters.csv", "correlation.csv", "history.csv", "calibrated.toml"})
+  for (const char* name : {"fit.csv", "fit.md", "parameters.csv", "correlation.csv", "starts.csv",
+                           "history.csv", "summary.json", "calibrated.toml"})
     EXPECT_TRUE(fs::is_regular_file(out / name)) << name;
+  EXPECT_FALSE(fs::exists(out / "samples.csv"));  // only with --posterior-samples
   const auto fit = first_row(out / "fit.csv");
   ASSERT_EQ(fit.size(), 10u);
   EXPECT_EQ(fit[0], "SV");
@@ -85,7 +88,9 @@ TEST_F(CalibrateCli, WritesTheFitAndAConfigThatReproducesTheEstimate) {
   EXPECT_GT(sd, 0.3);
   EXPECT_LT(sd, 1.5);
   EXPECT_NEAR(csv::parse_number(parameter[7], "parameters.csv"), estimate - 1.96 * sd, 1e-4);
-  EXPECT_NEAR(csv::parse_number(parameter[8], "parameters.csv"), estimate + 1.96 * sd, 1e-4);
+  // The interval is clipped to the bounds [1.5, 3.5].
+  EXPECT_NEAR(csv::parse_number(parameter[8], "parameters.csv"),
+              std::min(estimate + 1.96 * sd, 3.5), 1e-4);
   EXPECT_EQ(parameter[9], "no");
   EXPECT_EQ(first_row(out / "correlation.csv"),
             (std::vector<std::string>{"heart.lv.E_active_mmHg_per_ml", "1"}));
@@ -99,10 +104,61 @@ TEST_F(CalibrateCli, WritesTheFitAndAConfigThatReproducesTheEstimate) {
   EXPECT_DOUBLE_EQ(p.rhythm.hr_bpm, 75.0);
   // history.csv: every evaluation, the first at the start.
   const auto history = first_row(out / "history.csv");
-  ASSERT_EQ(history.size(), 7u);
-  EXPECT_EQ(history[1], "point");
-  EXPECT_EQ(history[3], "2.42");
-  EXPECT_EQ(history[5], "ok");
+  ASSERT_EQ(history.size(), 8u);
+  EXPECT_EQ(history[0], "1");  // the start
+  EXPECT_EQ(history[2], "point");
+  EXPECT_EQ(history[4], "2.42");
+  EXPECT_EQ(history[6], "ok");
+}
+
+TEST_F(CalibrateCli, StartsAndPosteriorSamplesForASweep) {
+  write_case(root_);
+  const auto out = root_ / "out";
+  const auto r = run_afsim({"calibrate", (root_ / "cal.toml").string(), "--out", out.string(),
+                            "--starts", "3", "--posterior-samples", "40", "--quiet"},
+                           root_);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out, "");  // --quiet
+  // starts.csv: the file's start, two hypercube points, the best marked once.
+  std::istringstream starts(read_text(out / "starts.csv"));
+  std::string line;
+  std::getline(starts, line);
+  int rows = 0, best = 0;
+  while (std::getline(starts, line)) {
+    const auto cells = csv::split_cells(line);
+    ++rows;
+    EXPECT_EQ(cells[1], rows == 1 ? "file" : "hypercube");
+    best += cells[cells.size() - 2] == "yes";
+  }
+  EXPECT_EQ(rows, 3);
+  EXPECT_EQ(best, 1);
+  const auto summary = nlohmann::json::parse(read_text(out / "summary.json"));
+  EXPECT_EQ(summary["settings"]["starts"], 3);
+  EXPECT_EQ(summary["seed"], 3);
+  EXPECT_EQ(summary["command"], "calibrate");
+  const double estimate = summary["parameters"][0]["estimate"];
+  const double sd = summary["parameters"][0]["sd"];
+  // samples.csv is a design afsim sweep reads: 40 sets around the estimate with its SD.
+  const Design d = read_design_csv(out / "samples.csv");
+  ASSERT_EQ(d.columns, (std::vector<std::string>{"heart.lv.E_active_mmHg_per_ml"}));
+  ASSERT_EQ(d.rows.size(), 40u);
+  double mean = 0;
+  for (const auto& row : d.rows) {
+    const double x = std::stod(row[0]);
+    EXPECT_GE(x, 1.5);
+    EXPECT_LE(x, 3.5);
+    mean += x / 40;
+  }
+  // Truncation to [1.5, 3.5] moves the mean by at most a fraction of the SD; 4 standard errors.
+  EXPECT_NEAR(mean, estimate, 4 * sd / std::sqrt(40.0) + 0.2 * sd);
+  // The same command again: the same starts and samples (one seed for everything).
+  const auto again =
+      run_afsim({"calibrate", (root_ / "cal.toml").string(), "--out", (root_ / "again").string(),
+                 "--starts", "3", "--posterior-samples", "40", "--quiet"},
+                root_);
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_EQ(read_text(root_ / "again" / "samples.csv"), read_text(out / "samples.csv"));
+  EXPECT_EQ(read_text(root_ / "again" / "starts.csv"), read_text(out / "starts.csv"));
 }
 
 TEST_F(CalibrateCli, BadInputIsOneLineExitTwoAndNothingWritten) {

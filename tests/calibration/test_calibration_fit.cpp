@@ -9,6 +9,7 @@
 
 #include "afsim/calibration/calibration_file.hpp"
 #include "afsim/calibration/fit.hpp"
+#include "afsim/calibration/multistart.hpp"
 #include "afsim/calibration/residuals.hpp"
 #include "afsim/calibration/uncertainty.hpp"
 #include "support/temp_dir_fixture.hpp"
@@ -245,6 +246,77 @@ sd = 1
   EXPECT_LT(r.estimate[0], 75.0);
   ASSERT_EQ(r.at_estimate.model.size(), 1u);
   EXPECT_NEAR(r.at_estimate.model[0], 90.0, 0.1);  // within 0.1 of the target's SD
+}
+
+TEST_F(CalibrationFit, StartsAreTheFileStartThenOnePointPerStratum) {
+  const CalibrationFile f = small_case(root_);
+  const auto points = start_points(f, 5);
+  ASSERT_EQ(points.size(), 5u);
+  EXPECT_EQ(points[0], (std::vector<double>{2.42, 0.5}));  // the base's values
+  // The other four: in each parameter's scale, one point in each quarter of its range.
+  for (std::size_t j = 0; j < 2; ++j) {
+    std::vector<int> strata(4, 0);
+    for (std::size_t i = 1; i < 5; ++i) {
+      const double z = to_unit(f.parameters[j], points[i][j]);
+      ASSERT_GT(z, 0.0);
+      ASSERT_LT(z, 1.0);
+      ++strata[static_cast<std::size_t>(z * 4)];
+    }
+    EXPECT_EQ(strata, (std::vector<int>{1, 1, 1, 1})) << f.parameters[j].key;
+  }
+  EXPECT_EQ(start_points(f, 5), points);  // the file's seed: the same starts every time
+}
+
+TEST_F(CalibrationFit, AFailedStartIsRecordedAndTheOthersGoOn) {
+  // theta_max in [1, 9] deg from 8.5: the hypercube's two points lie in [1, 5) and [5, 9); the
+  // first is below theta_min_deg (5 deg), where the loader refuses the set, so that start fails
+  // at its own point. The target (SV 90 ml) pulls the angle to its upper bound.
+  std::ofstream(root_ / "base.toml") << "base = \"anselmino2015-af\"\n[simulation]\n"
+                                     << "transient_beats = 10\n";
+  std::ofstream(root_ / "cal.toml") << R"(base = "base.toml"
+beats = 20
+seed = 3
+hr_bpm = [75]
+
+[[parameter]]
+key = "valves.mitral.theta_max_deg"
+lower = 1
+upper = 9
+start = 8.5
+
+[[target]]
+index = "SV"
+value = 90
+sd = 1
+)";
+  const CalibrationFile f = load_calibration_file(root_ / "cal.toml");
+  MultistartOptions options;
+  options.starts = 3;
+  const MultistartResult r = fit_from_starts(f, options);
+  ASSERT_EQ(r.starts.size(), 3u);
+  EXPECT_EQ(r.starts[0].origin, "file");
+  EXPECT_EQ(r.starts[1].origin, "hypercube");
+  std::size_t failed = 0;
+  for (const auto& s : r.starts) {
+    if (!s.failed) continue;
+    ++failed;
+    EXPECT_LT(s.fit.start[0], 5.0);
+    EXPECT_NE(s.fit.termination.find("the start point fails"), std::string::npos)
+        << s.fit.termination;
+    ASSERT_EQ(s.fit.history.size(), 1u);  // its one evaluation, recorded
+    EXPECT_FALSE(s.fit.history[0].evaluation.ok);
+  }
+  EXPECT_EQ(failed, 1u);
+  EXPECT_FALSE(r.starts[r.best].failed);
+  for (const auto& s : r.starts)
+    if (!s.failed) {
+      EXPECT_LE(r.best_fit().at_estimate.cost, s.fit.at_estimate.cost);
+    }
+  // SV 90 is out of reach: the estimate sits at the upper bound, flagged, its interval one-sided.
+  EXPECT_NEAR(r.best_fit().estimate[0], 9.0, 0.09);
+  EXPECT_TRUE(r.uncertainty.at_bound[0]);
+  EXPECT_DOUBLE_EQ(r.uncertainty.upper95[0], 9.0);
+  EXPECT_LT(r.uncertainty.lower95[0], 9.0);
 }
 
 }  // namespace

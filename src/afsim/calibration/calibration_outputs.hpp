@@ -1,41 +1,60 @@
 #pragma once
 // The files of `afsim calibrate FILE --out DIR` (docs/calibration.md, "Outputs"), each written
-// atomically (output/atomic_file.hpp):
-//   fit.csv          each target: index, statistic, hr_bpm, value, sd, start, fitted, residual
-//                    in SDs at the start and at the estimate
+// atomically (output/atomic_file.hpp), all from the best start (multistart.hpp) unless said:
+//   fit.csv          each target: index, statistic, unit, hr_bpm, value, sd, start, fitted,
+//                    residual in SDs at the start and at the estimate
+//   fit.md           the same and the parameters as Markdown tables, with the verdicts in words
 //   parameters.csv   each parameter: key, scale, lower, upper, start, estimate, sd, ci95_lower,
 //                    ci95_upper (Gauss-Newton, uncertainty.hpp; inf when the data cannot
 //                    separate the parameters), at_bound (the estimate within 1 % of the range
 //                    from a bound)
-//   correlation.csv  the parameters' correlation matrix (nan when singular)
-//   history.csv      every evaluation: number, kind, column, the parameter values, cost, status,
-//                    error
+//   correlation.csv  the parameters' correlation matrix (nan when singular or at a bound)
+//   starts.csv       every start: number, origin (file or hypercube), status, its start and
+//                    estimate of every parameter, cost at both, iterations, evaluations
+//   history.csv      every evaluation of every start: start, number, kind, column, the
+//                    parameter values, cost, status, error
+//   summary.json     provenance (version, the file, seed, base, beats), the settings, the
+//                    starts, the best, the cost, identifiability (condition, weakest direction
+//                    in numbers and words), every parameter and target
 //   calibrated.toml  a complete config (parameters_to_toml) of the estimate at the first rate,
 //                    which `afsim run --config` loads
+//   samples.csv      (with posterior samples) parameter sets drawn from the Laplace
+//                    approximation, one per line, in the design format of `afsim sweep --design`
+#include <cstdint>
 #include <filesystem>
 #include <set>
 #include <string>
+#include <vector>
 
 #include "afsim/calibration/calibration_file.hpp"
-#include "afsim/calibration/fit.hpp"
+#include "afsim/calibration/multistart.hpp"
 
 namespace afsim {
 
 /// The names written directly under the directory (for remove_stale_outputs).
 const std::set<std::string>& calibration_output_names();
 
-std::string fit_csv(const CalibrationFile& file, const FitResult& result);
-std::string parameters_csv(const CalibrationFile& file, const FitResult& result);
-std::string correlation_csv(const CalibrationFile& file, const FitResult& result);
-std::string history_csv(const CalibrationFile& file, const FitResult& result);
-std::string calibrated_toml(const CalibrationFile& file, const FitResult& result);
+struct CalibrationRunInfo {
+  int threads = 1;
+  std::size_t posterior_samples = 0;  ///< 0: no samples.csv
+};
 
-/// Writes every file above into `dir` (which exists), each atomically.
+std::string fit_csv(const CalibrationFile& file, const MultistartResult& result);
+std::string fit_markdown(const CalibrationFile& file, const MultistartResult& result);
+std::string parameters_csv(const CalibrationFile& file, const MultistartResult& result);
+std::string correlation_csv(const CalibrationFile& file, const MultistartResult& result);
+std::string starts_csv(const CalibrationFile& file, const MultistartResult& result);
+std::string history_csv(const CalibrationFile& file, const MultistartResult& result);
+std::string calibration_summary_json(const CalibrationFile& file, const MultistartResult& result,
+                                     const CalibrationRunInfo& info);
+std::string calibrated_toml(const CalibrationFile& file, const MultistartResult& result);
+/// Parameter sets (file order) as a design file: a provenance comment, the keys, one row each.
+std::string samples_csv(const CalibrationFile& file,
+                        const std::vector<std::vector<double>>& samples);
+
+/// Writes every file above into `dir` (which exists), each atomically; samples.csv when
+/// info.posterior_samples > 0 (drawn with the file's seed: posterior_samples).
 void write_calibration_outputs(const std::filesystem::path& dir, const CalibrationFile& file,
-                               const FitResult& result);
-
-/// Whether the estimate of parameter j lies within 1 % of its range from a bound (in the
-/// parameter's scale).
-bool near_bound(const CalibrationParameter& c, double x);
+                               const MultistartResult& result, const CalibrationRunInfo& info);
 
 }  // namespace afsim

@@ -35,6 +35,13 @@ double from_unit(const CalibrationParameter& c, double z) {
   return c.lower + z * (c.upper - c.lower);
 }
 
+bool near_bound(const CalibrationParameter& c, double x) {
+  // The fraction of a parameter's range (in its scale) within which an estimate is at a bound.
+  constexpr double kNearBoundFraction = 0.01;
+  const double z = to_unit(c, x);
+  return z <= kNearBoundFraction || z >= 1 - kNearBoundFraction;
+}
+
 namespace {
 
 /// Runs the evaluations of the fit and keeps their history; remembers the last point so the
@@ -178,15 +185,23 @@ class StopWhenInterrupted final : public ceres::IterationCallback {
 }  // namespace
 
 FitResult fit_calibration(const CalibrationFile& file, const FitOptions& options) {
+  std::vector<double> start;
+  for (const auto& c : file.parameters) start.push_back(c.start);
+  return fit_calibration(file, options, start);
+}
+
+FitResult fit_calibration(const CalibrationFile& file, const FitOptions& options,
+                          const std::vector<double>& start) {
   FitResult result;
   const std::size_t n = file.parameters.size(), m = file.targets.size();
   if (n == 0 || m < n)
     throw std::invalid_argument("fit_calibration: needs 1 <= parameters <= targets");
-  for (const auto& c : file.parameters) result.start.push_back(c.start);
+  if (start.size() != n) throw std::invalid_argument("fit_calibration: one start per parameter");
+  result.start = start;
 
   Evaluator evaluator(file, options, result);
   std::vector<double> z(n);
-  for (std::size_t j = 0; j < n; ++j) z[j] = to_unit(file.parameters[j], file.parameters[j].start);
+  for (std::size_t j = 0; j < n; ++j) z[j] = to_unit(file.parameters[j], start[j]);
 
   ceres::Problem::Options problem_options;
   problem_options.cost_function_ownership = ceres::TAKE_OWNERSHIP;
@@ -222,7 +237,8 @@ FitResult fit_calibration(const CalibrationFile& file, const FitOptions& options
   result.at_start = result.history.empty() ? Evaluation{} : result.history.front().evaluation;
   if (!result.at_start.ok) {
     const std::string why = result.at_start.error.empty() ? summary.message : result.at_start.error;
-    throw FitFailure(file.source.string() + ": the start point fails: " + why);
+    throw FitFailure(file.source.string() + ": the start point fails: " + why,
+                     std::move(result.history));
   }
   result.iterations = static_cast<int>(summary.iterations.size()) - 1;
   result.converged = summary.termination_type == ceres::CONVERGENCE;

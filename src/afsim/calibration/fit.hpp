@@ -16,19 +16,13 @@
 #include <functional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "afsim/calibration/calibration_file.hpp"
 #include "afsim/calibration/residuals.hpp"
 
 namespace afsim {
-
-/// The fit could not start: the evaluation at the start point failed (a simulation failure,
-/// not an input error: commands exit with 1).
-class FitFailure : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 /// One evaluation in the order the fit made them.
 struct FitEvaluation {
@@ -38,6 +32,16 @@ struct FitEvaluation {
   Evaluation evaluation;
 };
 const char* to_string(FitEvaluation::Kind);
+
+/// The fit could not start: the evaluation at the start point failed (a simulation failure,
+/// not an input error: commands exit with 1).
+class FitFailure : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+  FitFailure(const std::string& what, std::vector<FitEvaluation> evaluations)
+      : std::runtime_error(what), history(std::move(evaluations)) {}
+  std::vector<FitEvaluation> history;  ///< the evaluations made (the failed start among them)
+};
 
 struct FitOptions {
   /// Threads for the Jacobian's columns (each column's simulations on one thread); the results
@@ -65,9 +69,14 @@ struct FitResult {
 /// Fits the file's parameters to its targets from their start values. Throws FitFailure when
 /// the start point itself fails (with its message), Interrupted when options.cancel is set.
 FitResult fit_calibration(const CalibrationFile& file, const FitOptions& options = {});
+/// The same from the parameter values `start` (file order, inside the bounds).
+FitResult fit_calibration(const CalibrationFile& file, const FitOptions& options,
+                          const std::vector<double>& start);
 
 /// The normalised coordinate of x for parameter c, and back.
 double to_unit(const CalibrationParameter& c, double x);
 double from_unit(const CalibrationParameter& c, double z);
+/// Whether x lies within 1 % of c's range from a bound (in its scale): "at a bound".
+bool near_bound(const CalibrationParameter& c, double x);
 
 }  // namespace afsim

@@ -278,25 +278,46 @@ Design grid_design(const std::vector<DesignRange>& axes) {
   return d;
 }
 
+double LatinHypercube::unit(std::size_t i, std::size_t j) const {
+  const std::size_t k = i * dimensions + j;
+  return (static_cast<double>(stratum[k]) + offset[k]) / static_cast<double>(points);
+}
+
+LatinHypercube latin_hypercube(std::size_t points, std::size_t dimensions, std::uint64_t seed) {
+  LatinHypercube h;
+  h.points = points, h.dimensions = dimensions;
+  h.stratum.assign(points * dimensions, 0);
+  h.offset.assign(points * dimensions, 0.0);
+  RandomStream rng(seed, 0x4c4853);
+  std::vector<std::size_t> perm(points);
+  for (std::size_t j = 0; j < dimensions; ++j) {
+    std::iota(perm.begin(), perm.end(), std::size_t{0});
+    for (std::size_t i = points; i-- > 1;) {  // Fisher-Yates: swap i with k uniform in [0, i]
+      auto k = static_cast<std::size_t>(rng.uniform_open01() * static_cast<double>(i + 1));
+      k = std::min(k, i);
+      std::swap(perm[i], perm[k]);
+    }
+    for (std::size_t i = 0; i < points; ++i) {
+      h.stratum[i * dimensions + j] = perm[i];
+      h.offset[i * dimensions + j] = rng.uniform_open01();
+    }
+  }
+  return h;
+}
+
 Design lhs_design(const std::vector<DesignRange>& ranges, std::int64_t n, std::uint64_t seed) {
   if (n < 1 || n > 10000000) throw DesignError("--lhs: N must be in [1, 10 000 000]");
   Design d = generated(ranges);
   const auto count = static_cast<std::size_t>(n);
   d.rows.assign(count, std::vector<std::string>(ranges.size()));
-  RandomStream rng(seed, 0x4c4853);
-  std::vector<std::size_t> perm(count);
+  const LatinHypercube h = latin_hypercube(count, ranges.size(), seed);
   for (std::size_t j = 0; j < ranges.size(); ++j) {
-    std::iota(perm.begin(), perm.end(), std::size_t{0});
-    for (std::size_t i = count; i-- > 1;) {  // Fisher-Yates: swap i with k uniform in [0, i]
-      auto k = static_cast<std::size_t>(rng.uniform_open01() * static_cast<double>(i + 1));
-      k = std::min(k, i);
-      std::swap(perm[i], perm[k]);
-    }
     const auto& r = ranges[j];
     for (std::size_t i = 0; i < count; ++i) {
-      const double u = rng.uniform_open01();
-      const double v =
-          r.lo + (r.hi - r.lo) * (static_cast<double>(perm[i]) + u) / static_cast<double>(count);
+      const std::size_t k = i * ranges.size() + j;
+      // The sweep's values as they always were: lo + (hi - lo) (stratum + offset) / N.
+      const double v = r.lo + (r.hi - r.lo) * (static_cast<double>(h.stratum[k]) + h.offset[k]) /
+                                  static_cast<double>(count);
       d.rows[i][j] = design_value_text(r.key, v);
     }
   }

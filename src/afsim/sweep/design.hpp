@@ -79,6 +79,19 @@ struct DesignRange {
 DesignRange parse_design_range(const std::string& text, bool with_count, const std::string& option);
 
 Design grid_design(const std::vector<DesignRange>& axes);
+
+/// The random part of a Latin hypercube of n points in `dimensions` dimensions: for point i
+/// and dimension j the stratum pi_j(i) (a permutation of 0..n-1 per dimension) and the offset
+/// u_ij in (0, 1) within it, drawn as lhs_design describes (RandomStream(seed, stream "LHS"),
+/// dimension by dimension). lhs_design and the starts of a calibration both use it.
+struct LatinHypercube {
+  std::size_t points = 0, dimensions = 0;
+  std::vector<std::size_t> stratum;  ///< [i * dimensions + j]
+  std::vector<double> offset;        ///< [i * dimensions + j]
+  /// The point's coordinate in (0, 1): (stratum + offset) / points.
+  double unit(std::size_t i, std::size_t j) const;
+};
+LatinHypercube latin_hypercube(std::size_t points, std::size_t dimensions, std::uint64_t seed);
 Design lhs_design(const std::vector<DesignRange>& ranges, std::int64_t n, std::uint64_t seed);
 
 /// The configuration key a column stands for ("hr" -> "rhythm.hr_bpm"; "preset" -> "preset",
