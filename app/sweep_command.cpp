@@ -93,7 +93,14 @@ struct SweepCommand {
     load_parameters(p.base);  // the options themselves, as afsim run checks them
     p.out = out;
     p.keep_beats = keep_beats;
-    if (design_file) {
+    if (design_file && !grid.empty()) {
+      std::vector<DesignRange> axes;
+      for (const auto& g : grid) axes.push_back(parse_design_range(g, true, "--grid"));
+      p.design = cross_designs(read_design_csv(*design_file), grid_design(axes));
+      p.origin = {{"generator", "file x grid"},
+                  {"source", std::filesystem::absolute(*design_file)},
+                  {"axes", grid}};
+    } else if (design_file) {
       p.design = read_design_csv(*design_file);
       p.origin = {{"generator", "file"}, {"source", std::filesystem::absolute(*design_file)}};
     } else if (!grid.empty()) {
@@ -148,11 +155,12 @@ struct SweepCommand {
           "give only --threads and --quiet with it");
     if (!resume) {
       if (out.empty()) throw ConfigError("--out is required (or --resume DIR)");
-      const int sources = (design_file ? 1 : 0) + (grid.empty() ? 0 : 1) + (lhs ? 1 : 0);
+      // A design file may be crossed with a grid (each row at every grid point).
+      const int sources = (design_file || !grid.empty() ? 1 : 0) + (lhs ? 1 : 0);
       if (sources != 1)
         throw ConfigError(
-            "give exactly one design: --design FILE, --grid KEY=LO:HI:N ..., or "
-            "--lhs N --range KEY=LO:HI ...");
+            "give exactly one design: --design FILE, --grid KEY=LO:HI:N ..., both (each row of "
+            "the file at every grid point), or --lhs N --range KEY=LO:HI ...");
       if (lhs && ranges.empty()) throw ConfigError("--lhs needs at least one --range KEY=LO:HI");
       if (!lhs && !ranges.empty()) throw ConfigError("--range goes with --lhs N");
     }
@@ -206,8 +214,7 @@ Command add_sweep_command(CLI::App& app) {
                      ->check(CLI::ExistingFile);
   auto* grid = cmd->add_option("--grid", st->grid,
                                "Full-factorial axis KEY=LO:HI:N (repeatable; the last varies "
-                               "fastest)")
-                   ->excludes(design);
+                               "fastest); with --design, every row of the file at every point");
   auto* lhs = cmd->add_option("--lhs", st->lhs, "Latin hypercube of N cases over the --range")
                   ->check(CLI::Range(std::int64_t{1}, std::int64_t{10000000}))
                   ->excludes(design)

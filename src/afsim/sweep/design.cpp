@@ -278,6 +278,36 @@ Design grid_design(const std::vector<DesignRange>& axes) {
   return d;
 }
 
+Design cross_designs(const Design& rows, const Design& each) {
+  Design d;
+  d.source = rows.source;
+  const auto options_of = [](const Design& x) {
+    if (generated_design(x)) return x.column_options;
+    std::vector<std::string> o;
+    for (const auto& c : x.columns) o.push_back(x.source + " column " + c);
+    return o;
+  };
+  d.columns = rows.columns;
+  d.column_options = options_of(rows);
+  const auto more = options_of(each);
+  for (std::size_t j = 0; j < each.columns.size(); ++j) {
+    for (std::size_t k = 0; k < rows.columns.size(); ++k)
+      if (design_column_key(rows.columns[k]) == design_column_key(each.columns[j]))
+        throw DesignError(more[j] + ": column '" + each.columns[j] + "' is also in " +
+                          d.column_options[k] + ": give it once");
+    d.columns.push_back(each.columns[j]);
+    d.column_options.push_back(more[j]);
+  }
+  for (const auto& r : rows.rows)
+    for (const auto& e : each.rows) {
+      std::vector<std::string> row = r;
+      row.insert(row.end(), e.begin(), e.end());
+      d.rows.push_back(std::move(row));
+    }
+  number_lines(d);
+  return d;
+}
+
 double LatinHypercube::unit(std::size_t i, std::size_t j) const {
   const std::size_t k = i * dimensions + j;
   return (static_cast<double>(stratum[k]) + offset[k]) / static_cast<double>(points);

@@ -79,6 +79,11 @@ struct DesignRange {
 DesignRange parse_design_range(const std::string& text, bool with_count, const std::string& option);
 
 Design grid_design(const std::vector<DesignRange>& axes);
+/// Every row of `rows` with every row of `each` (`each` varying fastest), the columns of both:
+/// e.g. the parameter sets of a calibration's samples.csv at every rate of a --grid. A generated
+/// design: its messages name a file's column by "SOURCE column NAME", a generated one by its
+/// option. DesignError when a column is in both.
+Design cross_designs(const Design& rows, const Design& each);
 
 /// The random part of a Latin hypercube of n points in `dimensions` dimensions: for point i
 /// and dimension j the stratum pi_j(i) (a permutation of 0..n-1 per dimension) and the offset
