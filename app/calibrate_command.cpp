@@ -19,6 +19,7 @@
 #include "afsim/calibration/fit.hpp"
 #include "afsim/calibration/multistart.hpp"
 #include "afsim/calibration/uncertainty.hpp"
+#include "afsim/figures/calibration_figure.hpp"
 #include "afsim/output/atomic_file.hpp"
 #include "afsim/output/output_directory.hpp"
 #include "command_guard.hpp"
@@ -89,10 +90,12 @@ struct CalibrateCommand {
   int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   int starts = 1;
   int posterior_samples = 0;
+  bool no_figures = false;
 
   int execute() {
     // Inputs are checked before the output directory exists (no directory for a bad input).
     const CalibrationFile f = load_calibration_file(file);
+    if (!no_figures) require_gnuplot_before_simulating("add --no-figures");
     const std::filesystem::path dir(out);
     const auto created = prepare_output_directory(dir);
     // One writer at a time (the kernel releases the lock however this process ends), then
@@ -121,6 +124,7 @@ struct CalibrateCommand {
       info.posterior_samples = static_cast<std::size_t>(posterior_samples);
       remove_stale_outputs(dir, OutputCommand::calibrate, force, calibration_output_names());
       write_calibration_outputs(dir, f, r, info);
+      if (!no_figures) render_calibration_figure(dir, calibration_figure_inputs(f, r));
       const FitResult& best = r.best_fit();
       for (std::size_t s = 0; s < r.starts.size(); ++s)
         if (r.starts[s].failed)
@@ -173,6 +177,8 @@ Command add_calibrate_command(CLI::App& app) {
                   "Also write samples.csv: N parameter sets drawn from the fit's Laplace "
                   "approximation, a design for afsim sweep --design")
       ->check(whole_number_in(1, 1000000));
+  cmd->add_flag("--no-figures", st->no_figures,
+                "Do not render figures/calibration.png (targets and fit, correlations; gnuplot)");
   cmd->add_flag("--quiet", st->quiet, "Print only errors and warnings (no progress, no summary)");
   cmd->add_flag("--force", st->force,
                 "Replace the outputs of another afsim command (run, study, ...) in --out");

@@ -110,3 +110,31 @@ def test_the_header_command_runs_as_written(source_dir, tmp_path, name, extra):
                        capture_output=True, text=True, timeout=600)
     assert p.returncode == 0, p.stderr
     assert list(tmp_path.glob("*.png")), p.stdout
+
+
+def test_patient_worked_case(source_dir, afsim_cli, tmp_path):
+    """examples/patient/run.sh, small: the calibration meets the made-up measurements, the
+    samples cross every rate, and the rate table holds each rate with its band."""
+    import pandas as pd
+
+    out = tmp_path / "patient"
+    env = dict(os.environ, AFSIM=str(afsim_cli), PYTHON=sys.executable, SAMPLES="6",
+               BEATS="40", RATES="60:120:2", THREADS="2")
+    p = subprocess.run(["sh", str(source_dir / "examples" / "patient" / "run.sh"), str(out)],
+                       capture_output=True, text=True, timeout=600, env=env)
+    assert p.returncode == 0, p.stderr
+    fit = pd.read_csv(out / "fit" / "fit.csv")
+    assert list(fit["index"]) == ["P_sas_syst", "P_sas_dias", "V_lved", "EF"]
+    # Four parameters for four targets: the fit meets each within 0.05 of its SD.
+    assert (fit["residual_sd"].abs() < 0.05).all(), fit
+    samples = pd.read_csv(out / "samples" / "cases.csv", comment="#")
+    assert len(samples) == 12 and set(samples["hr"]) == {60.0, 120.0}
+    table = pd.read_csv(out / "rate_table.csv")
+    assert list(table["hr_bpm"]) == [60.0, 120.0]
+    for key in ["CO", "SV", "P_sas", "P_la", "SW_PVA", "TTI_min"]:
+        assert (table[f"{key}_q05"] <= table[f"{key}_q50"]).all()
+        assert (table[f"{key}_q50"] <= table[f"{key}_q95"]).all()
+    # The fitted heart's stroke volume falls with the rate, as the paper's does.
+    assert table["SV[ml]"].iloc[0] > table["SV[ml]"].iloc[1]
+    assert_png(out / "rate_table.png")
+    assert (out / "fit" / "figures" / "calibration.png").exists()

@@ -7,6 +7,7 @@
 
 #include "afsim/calibration/residuals.hpp"
 #include "afsim/calibration/uncertainty.hpp"
+#include "afsim/figures/sobol_figure.hpp"
 #include "afsim/input/config_loader.hpp"
 #include "afsim/output/atomic_file.hpp"
 #include "afsim/output/csv_cells.hpp"
@@ -316,6 +317,35 @@ std::string samples_csv(const CalibrationFile& file,
      << file.base_parameters.simulation.seed << "); afsim sweep --design THIS_FILE\n"
      << csv.substr(header_end);
   return os.str();
+}
+
+CalibrationFigureInputs calibration_figure_inputs(const CalibrationFile& file,
+                                                  const MultistartResult& result) {
+  const FitResult& r = result.best_fit();
+  CalibrationFigureInputs in;
+  for (std::size_t i = 0; i < file.targets.size(); ++i) {
+    const auto& t = file.targets[i];
+    CalibrationFigureTarget ft;
+    ft.label = std::string(index_info(t.index).key);
+    if (t.statistic == TargetStatistic::sd) ft.label += ", sd";
+    if (file.rates().size() > 1) ft.label += " at " + md(target_rate(file, t)) + " bpm";
+    ft.unit = std::string(index_info(t.index).unit);
+    ft.value = t.value, ft.sd = t.sd;
+    ft.start = r.at_start.model.at(i), ft.fitted = r.at_estimate.model.at(i);
+    in.targets.push_back(std::move(ft));
+  }
+  std::vector<std::string> keys;
+  for (const auto& c : file.parameters) keys.push_back(c.key);
+  in.parameter_labels = sobol_parameter_labels(keys);
+  in.correlation = result.uncertainty.correlation;
+  std::ostringstream sub;
+  sub << "cost " << md(r.at_start.cost) << " -> " << md(r.at_estimate.cost) << ", "
+      << r.history.size() << " evaluations";
+  if (result.starts.size() > 1)
+    sub << ", best of " << result.starts.size() << " starts";
+  sub << " (" << file.source.filename().string() << ")";
+  in.subtitle = sub.str();
+  return in;
 }
 
 void write_calibration_outputs(const std::filesystem::path& dir, const CalibrationFile& file,

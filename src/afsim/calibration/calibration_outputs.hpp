@@ -28,6 +28,7 @@
 
 #include "afsim/calibration/calibration_file.hpp"
 #include "afsim/calibration/multistart.hpp"
+#include "afsim/figures/calibration_figure.hpp"
 
 namespace afsim {
 
@@ -51,6 +52,12 @@ std::string calibrated_toml(const CalibrationFile& file, const MultistartResult&
 /// Parameter sets (file order) as a design file: a provenance comment, the keys, one row each.
 std::string samples_csv(const CalibrationFile& file,
                         const std::vector<std::vector<double>>& samples);
+
+/// The inputs of figures/calibration.png (figures/calibration_figure.hpp) from the best start:
+/// each target as "INDEX" (", sd" for a beat-to-beat SD; " at H bpm" with several rates), the
+/// parameters' short names, their correlations, and the cost and evaluations as the subtitle.
+CalibrationFigureInputs calibration_figure_inputs(const CalibrationFile& file,
+                                                  const MultistartResult& result);
 
 /// Writes every file above into `dir` (which exists), each atomically; samples.csv when
 /// info.posterior_samples > 0 (drawn with the file's seed: posterior_samples).
