@@ -6,6 +6,7 @@
 #include <cmath>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "afsim/calibration/calibration_file.hpp"
 #include "afsim/calibration/fit.hpp"
@@ -317,6 +318,64 @@ sd = 1
   EXPECT_TRUE(r.uncertainty.at_bound[0]);
   EXPECT_DOUBLE_EQ(r.uncertainty.upper95[0], 9.0);
   EXPECT_LT(r.uncertainty.lower95[0], 9.0);
+}
+
+TEST_F(CalibrationFit, SixParametersFromNoisyTargetsEachWithinTwoSdsOfTheTruth) {
+  // The speed benchmark's case (bench/calibration-6x12.toml) at 200 beats after 20 transient:
+  // six parameters, twelve mean targets with an SD of 3 % each, made by a run at the truth and
+  // moved by fixed measurement errors (in SDs, chosen before the test was first run).
+  std::ofstream(root_ / "base.toml") << "base = \"anselmino2015-af\"\n[simulation]\n"
+                                     << "transient_beats = 20\n";
+  std::string text = "base = \"base.toml\"\nbeats = 200\nseed = 5\nhr_bpm = [75]\n";
+  struct Key {
+    const char* key;
+    double lower, upper;
+    const char* scale;
+    double truth;
+  };
+  const Key keys[] = {{"heart.lv.E_active_mmHg_per_ml", 1.5, 3.5, "linear", 2.7},
+                      {"heart.lv.E_passive_mmHg_per_ml", 0.04, 0.15, "log", 0.085},
+                      {"systemic.arterioles_R_mmHg_s_per_ml", 0.25, 1.2, "log", 0.6},
+                      {"systemic.artery.C_ml_per_mmHg", 0.5, 3.2, "log", 1.2},
+                      {"initial.V_lv_ml", 250, 500, "linear", 380},
+                      {"pulmonary.capillaries_R_mmHg_s_per_ml", 0.03, 0.3, "log", 0.09}};
+  for (const auto& k : keys)
+    text += std::string("[[parameter]]\nkey = \"") + k.key +
+            "\"\nlower = " + std::to_string(k.lower) + "\nupper = " + std::to_string(k.upper) +
+            "\nscale = \"" + k.scale + "\"\n";
+  const char* indexes[] = {"SV",     "EF",   "V_lved",     "V_lves",     "P_sas_syst", "P_sas_dias",
+                           "P_lved", "P_la", "P_pas_syst", "P_pas_dias", "CO",         "SW"};
+  for (const char* index : indexes)
+    text += std::string("[[target]]\nindex = \"") + index + "\"\nvalue = 1\nsd = 1\n";
+  std::ofstream(root_ / "cal.toml") << text;
+  CalibrationFile f = load_calibration_file(root_ / "cal.toml");
+  std::vector<double> truth;
+  for (const auto& k : keys) truth.push_back(k.truth);
+  const Evaluation at_truth = TargetResiduals(f).evaluate(truth);
+  ASSERT_TRUE(at_truth.ok) << at_truth.error;
+  const double noise_in_sds[] = {0.3, -0.9, 1.2, -0.2, 0.6, -1.4, 0.1, 0.8, -0.5, 1.0, -0.7, 0.4};
+  for (std::size_t i = 0; i < f.targets.size(); ++i) {
+    f.targets[i].sd = 0.03 * std::abs(at_truth.model[i]);
+    f.targets[i].value = at_truth.model[i] + noise_in_sds[i] * f.targets[i].sd;
+  }
+  MultistartOptions options;
+  options.threads = 2;
+  const MultistartResult r = fit_from_starts(f, options);
+  const ParameterUncertainty& u = r.uncertainty;
+  EXPECT_TRUE(u.identifiable) << u.condition;
+  std::printf("six parameters, noisy targets: cost %.3g -> %.3g, %zu evaluations, condition %.3g\n",
+              r.best_fit().at_start.cost, r.best_fit().at_estimate.cost,
+              r.best_fit().history.size(), u.condition);
+  for (std::size_t j = 0; j < truth.size(); ++j) {
+    const double x = r.best_fit().estimate[j];
+    std::printf(
+        "  %-40s truth %-7g start %-7g estimate %-9.5g sd %-9.3g (%+.2f sd) 95%% [%.4g, %.4g]\n",
+        keys[j].key, truth[j], r.best_fit().start[j], x, u.sd[j], (x - truth[j]) / u.sd[j],
+        u.lower95[j], u.upper95[j]);
+    EXPECT_LT(std::abs(x - truth[j]), 2 * u.sd[j]) << keys[j].key;
+    EXPECT_LE(u.lower95[j], truth[j]) << keys[j].key;
+    EXPECT_GE(u.upper95[j], truth[j]) << keys[j].key;
+  }
 }
 
 }  // namespace

@@ -107,9 +107,9 @@ TEST_F(SweepCli, ADesignFileCrossedWithAGridRunsEveryRowAtEveryPoint) {
   // As a calibration's samples.csv at several rates: a header, a comment, two parameter sets.
   write_text(root_ / "samples.csv",
              "heart.lv.E_active_mmHg_per_ml\n# afsim calibrate: 2 sets\n2.5\n3.0\n");
-  const auto r = afsim(with(
-      {"sweep", "--design", path("samples.csv"), "--grid", "hr=60:90:2", "--out", path("s")},
-      kFew));
+  const auto r = afsim(
+      with({"sweep", "--design", path("samples.csv"), "--grid", "hr=60:90:2", "--out", path("s")},
+           kFew));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(read_text(root_ / "s" / "design.csv"),
             "heart.lv.E_active_mmHg_per_ml,hr\n2.5,60.0\n2.5,90.0\n3.0,60.0\n3.0,90.0\n");
@@ -118,15 +118,13 @@ TEST_F(SweepCli, ADesignFileCrossedWithAGridRunsEveryRowAtEveryPoint) {
                                  "heart.lv.E_active_mmHg_per_ml=1:2:2", "--out", path("t")},
                                 kFew));
   EXPECT_EQ(twice.exit_code, 2);
-  EXPECT_NE(twice.err.find("column 'heart.lv.E_active_mmHg_per_ml' is also in "),
-            std::string::npos)
+  EXPECT_NE(twice.err.find("column 'heart.lv.E_active_mmHg_per_ml' is also in "), std::string::npos)
       << twice.err;
   EXPECT_FALSE(fs::exists(root_ / "t"));
   // A bad value in a crossed design names the file's column and the case.
   write_text(root_ / "bad.csv", "heart.lv.E_active_mmHg_per_ml\n-1.0\n");
-  const auto bad = afsim(
-      with({"sweep", "--design", path("bad.csv"), "--grid", "hr=60:90:2", "--out", path("b")},
-           kFew));
+  const auto bad = afsim(with(
+      {"sweep", "--design", path("bad.csv"), "--grid", "hr=60:90:2", "--out", path("b")}, kFew));
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("bad.csv column heart.lv.E_active_mmHg_per_ml: case 1 (-1.0): "),
             std::string::npos)

@@ -341,8 +341,7 @@ CalibrationFigureInputs calibration_figure_inputs(const CalibrationFile& file,
   std::ostringstream sub;
   sub << "cost " << md(r.at_start.cost) << " -> " << md(r.at_estimate.cost) << ", "
       << r.history.size() << " evaluations";
-  if (result.starts.size() > 1)
-    sub << ", best of " << result.starts.size() << " starts";
+  if (result.starts.size() > 1) sub << ", best of " << result.starts.size() << " starts";
   sub << " (" << file.source.filename().string() << ")";
   in.subtitle = sub.str();
   return in;

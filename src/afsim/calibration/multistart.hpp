@@ -29,8 +29,8 @@ struct MultistartOptions {
 };
 
 struct StartResult {
-  std::string origin;  ///< "file" or "hypercube"
-  FitResult fit;       ///< of a failed start: start, history, termination (the message)
+  std::string origin;   ///< "file" or "hypercube"
+  FitResult fit;        ///< of a failed start: start, history, termination (the message)
   bool failed = false;  ///< the start point itself failed
 };
 
