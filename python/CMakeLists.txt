@@ -46,7 +46,7 @@ target_link_libraries(_afsim PRIVATE afsim_core)
 set_target_properties(_afsim PROPERTIES LIBRARY_OUTPUT_DIRECTORY "${AFSIM_PYTHON_DIR}/afsim")
 
 # The pure-Python part, copied next to the extension (re-copied when a file changes).
-set(AFSIM_PYTHON_FILES __init__.py plot.py)
+set(AFSIM_PYTHON_FILES __init__.py _calibration.py plot.py)
 foreach(f IN LISTS AFSIM_PYTHON_FILES)
   configure_file("${CMAKE_CURRENT_SOURCE_DIR}/afsim/${f}" "${AFSIM_PYTHON_DIR}/afsim/${f}" COPYONLY)
 endforeach()

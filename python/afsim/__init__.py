@@ -7,6 +7,8 @@ results into pandas DataFrames and dicts laid out as the CLI's files:
                    .trace (trace.csv), .parameters
     study(...)     the rate study (``afsim study``): .table (table1.csv), .tidy, .runs
     compare(...)   AF beside sinus rhythm (``afsim compare``): .table (compare.csv), .af, .nsr
+    calibrate(...) a calibration (``afsim calibrate``) from a file or a dict: .fit (fit.csv),
+                   .parameters, .correlation, .starts, .history, .summary, .estimate, ...
     params(...)    a resolved parameter set (``afsim params``) as a dict; params_toml: as TOML
     presets()      the shipped presets (``afsim presets``)
     reference_table1()  the paper's Table 1 (data/reference/anselmino2015_table1.csv)
@@ -42,9 +44,12 @@ __all__ = [
     "RunResult",
     "StudyResult",
     "ComparisonResult",
+    "CalibrationResult",
     "run",
     "study",
     "compare",
+    "calibrate",
+    "calibration_toml",
     "params",
     "params_toml",
     "presets",
@@ -428,3 +433,7 @@ def reference_table1() -> pd.DataFrame:
 def index_catalog() -> pd.DataFrame:
     """The 29 indexes in Table 1 order: key, unit, kind (temporal or per_beat), description."""
     return pd.DataFrame(_afsim.index_catalog(), columns=["key", "unit", "kind", "description"])
+
+
+# After the helpers it uses (_integer, _threads).
+from ._calibration import CalibrationResult, calibrate, calibration_toml  # noqa: E402

@@ -104,5 +104,6 @@ auto run_interruptibly(std::atomic<bool>& cancel, F&& body) -> decltype(body()) 
 void register_parameters(py::module_& m);
 void register_run(py::module_& m);
 void register_studies(py::module_& m);
+void register_calibrate(py::module_& m);
 
 }  // namespace afsim::python

@@ -1,13 +1,15 @@
 // The extension module afsim._afsim (docs/python.md): its functions (parameters_binding.cpp,
-// run_binding.cpp, study_binding.cpp) and the mapping of afsim's failures to Python exceptions,
-// the CLI's classes (app/commands.cpp, guarded) with the CLI's messages:
+// run_binding.cpp, study_binding.cpp, calibrate_binding.cpp) and the mapping of afsim's failures
+// to Python exceptions, the CLI's classes (app/commands.cpp, guarded) with the CLI's messages:
 //   ConfigError (and RrFileError), std::invalid_argument -> afsim.ConfigError (a ValueError)
 //   SolverError -> afsim.SimulationError (a RuntimeError), "simulation failed: <what>"
+//   FitFailure (every start of a calibration failed) -> afsim.SimulationError, <what> as the CLI
 //   Interrupted -> KeyboardInterrupt; any other std::exception -> RuntimeError
 #include <pybind11/pybind11.h>
 
 #include <stdexcept>
 
+#include "afsim/calibration/fit.hpp"
 #include "afsim/input/config_loader.hpp"
 #include "afsim/simulation/run.hpp"
 #include "afsim/solver/stepper.hpp"
@@ -34,9 +36,12 @@ PYBIND11_MODULE(_afsim, m) {
     } catch (const afsim::SolverError& x) {
       PyErr_SetString(simulation_error.ptr(),
                       (std::string("simulation failed: ") + x.what()).c_str());
+    } catch (const afsim::FitFailure& x) {
+      PyErr_SetString(simulation_error.ptr(), x.what());
     }
   });
   afsim::python::register_parameters(m);
   afsim::python::register_run(m);
   afsim::python::register_studies(m);
+  afsim::python::register_calibrate(m);
 }
