@@ -16,6 +16,7 @@
 
 #include "afsim/calibration/calibration_file.hpp"
 #include "afsim/calibration/calibration_outputs.hpp"
+#include "afsim/calibration/calibration_warnings.hpp"
 #include "afsim/calibration/fit.hpp"
 #include "afsim/calibration/multistart.hpp"
 #include "afsim/calibration/uncertainty.hpp"
@@ -96,6 +97,8 @@ struct CalibrateCommand {
     // Inputs are checked before the output directory exists (no directory for a bad input).
     const CalibrationFile f = load_calibration_file(file);
     if (!no_figures) require_gnuplot_before_simulating("add --no-figures");
+    if (const auto w = calibration_tolerance_warning(f))
+      std::cerr << "afsim: warning: " << *w << '\n';
     const std::filesystem::path dir(out);
     const auto created = prepare_output_directory(dir);
     // One writer at a time (the kernel releases the lock however this process ends), then
@@ -125,25 +128,8 @@ struct CalibrateCommand {
       remove_stale_outputs(dir, OutputCommand::calibrate, force, calibration_output_names());
       write_calibration_outputs(dir, f, r, info);
       if (!no_figures) render_calibration_figure(dir, calibration_figure_inputs(f, r));
-      const FitResult& best = r.best_fit();
-      for (std::size_t s = 0; s < r.starts.size(); ++s)
-        if (r.starts[s].failed)
-          std::cerr << "afsim: warning: start " << s + 1
-                    << " failed: " << r.starts[s].fit.termination << '\n';
-      if (!best.converged)
-        std::cerr << "afsim: warning: the fit did not converge (" << best.termination
-                  << "): the estimate is the best point found\n";
-      if (!std::isnan(r.uncertainty.condition) && !r.uncertainty.identifiable)
-        std::cerr << "afsim: warning: the targets do not identify the parameters (condition "
-                  << std::setprecision(3) << r.uncertainty.condition << " > "
-                  << kIdentifiableCondition << "): " << weakest_direction_words(f, r.uncertainty)
-                  << '\n';
-      for (std::size_t j = 0; j < f.parameters.size(); ++j)
-        if (r.uncertainty.at_bound[j])
-          std::cerr << "afsim: warning: " << f.parameters[j].key << " = " << best.estimate[j]
-                    << " is at a bound of [" << f.parameters[j].lower << ", "
-                    << f.parameters[j].upper
-                    << "]: its interval is one-sided; widen the bounds or fix it\n";
+      for (const std::string& w : calibration_warnings(f, r))
+        std::cerr << "afsim: warning: " << w << '\n';
       if (!quiet) print_fit(f, r, dir);
     } catch (...) {
       remove_empty_directories(created);

@@ -19,9 +19,9 @@
 
 #include "afsim/calibration/calibration_file.hpp"
 #include "afsim/calibration/calibration_outputs.hpp"
+#include "afsim/calibration/calibration_warnings.hpp"
 #include "afsim/calibration/multistart.hpp"
 #include "afsim/calibration/uncertainty.hpp"
-#include "afsim/solver/validated_tolerances.hpp"
 #include "bindings.hpp"
 
 namespace afsim::python {
@@ -31,34 +31,6 @@ namespace {
 void user_warning(const std::string& text) {
   py::module_::import("warnings")
       .attr("warn")(text, py::module_::import("builtins").attr("UserWarning"), 2);
-}
-
-/// The warnings of `afsim calibrate` after its fit (app/calibrate_command.cpp), in its order and
-/// words, without "afsim: warning: ". Written to one stream as the CLI writes them to std::cerr,
-/// so that a precision set for one warning holds for the next as it does there (the condition's
-/// 3 significant digits, then the estimates at a bound).
-std::vector<std::string> fit_warnings(const CalibrationFile& f, const MultistartResult& r) {
-  std::ostringstream os;
-  const FitResult& best = r.best_fit();
-  for (std::size_t s = 0; s < r.starts.size(); ++s)
-    if (r.starts[s].failed)
-      os << "start " << s + 1 << " failed: " << r.starts[s].fit.termination << '\n';
-  if (!best.converged)
-    os << "the fit did not converge (" << best.termination
-       << "): the estimate is the best point found\n";
-  if (!std::isnan(r.uncertainty.condition) && !r.uncertainty.identifiable)
-    os << "the targets do not identify the parameters (condition " << std::setprecision(3)
-       << r.uncertainty.condition << " > " << kIdentifiableCondition
-       << "): " << weakest_direction_words(f, r.uncertainty) << '\n';
-  for (std::size_t j = 0; j < f.parameters.size(); ++j)
-    if (r.uncertainty.at_bound[j])
-      os << f.parameters[j].key << " = " << best.estimate[j] << " is at a bound of ["
-         << f.parameters[j].lower << ", " << f.parameters[j].upper
-         << "]: its interval is one-sided; widen the bounds or fix it\n";
-  std::vector<std::string> out;
-  std::istringstream lines(os.str());
-  for (std::string line; std::getline(lines, line);) out.push_back(line);
-  return out;
 }
 
 /// What the fit gives back: the CLI's files as text and the best estimate.
@@ -81,14 +53,8 @@ py::dict calibrate(const std::optional<std::string>& path, const std::optional<s
   const CalibrationFile f = path ? load_calibration_file(*path)
                                  : load_calibration_text(text.value_or(""), source_name,
                                                          std::filesystem::path(directory));
-  // Every evaluation simulates with the base's solver (the CLI does not say this for calibrate).
-  if (const auto w = tolerance_warning(f.base_parameters.solver)) {
-    const ValidatedTolerance v = validated_tolerance(f.base_parameters.solver.method);
-    std::ostringstream os;
-    os << *w << ": set solver.rtol = " << v.rtol << " and solver.atol = " << v.atol
-       << " in the base config";
-    user_warning(os.str());
-  }
+  // Every evaluation simulates with the base's solver.
+  if (const auto w = calibration_tolerance_warning(f)) user_warning(*w);
   std::atomic<bool> cancel{false};
   CalibrationOutputs out = run_interruptibly(cancel, [&] {
     MultistartOptions options;
@@ -99,23 +65,13 @@ py::dict calibrate(const std::optional<std::string>& path, const std::optional<s
     CalibrationRunInfo info;
     info.threads = threads;
     info.posterior_samples = static_cast<std::size_t>(posterior_samples);
-    // In the order of write_calibration_outputs: the samples first (their failure, a singular
-    // covariance, fails the call as it fails the command before any file).
     CalibrationOutputs o;
-    if (info.posterior_samples > 0)
-      o.samples = samples_csv(
-          f, afsim::posterior_samples(f, r.best_fit().estimate, r.uncertainty,
-                                      info.posterior_samples, f.base_parameters.simulation.seed));
-    o.fit = fit_csv(f, r);
-    o.markdown = fit_markdown(f, r);
-    o.parameters = parameters_csv(f, r);
-    o.correlation = correlation_csv(f, r);
-    o.starts = starts_csv(f, r);
-    o.history = history_csv(f, r);
-    o.summary = calibration_summary_json(f, r, info);
-    o.toml = calibrated_toml(f, r);
+    const CalibrationTexts t = calibration_texts(f, r, info);
+    o.fit = t.fit, o.markdown = t.markdown, o.parameters = t.parameters;
+    o.correlation = t.correlation, o.starts = t.starts, o.history = t.history;
+    o.summary = t.summary, o.toml = t.toml, o.samples = t.samples;
     o.estimate = r.best_fit().estimate;
-    o.warnings = fit_warnings(f, r);
+    o.warnings = calibration_warnings(f, r);
     return o;
   });
   py::list estimate;

@@ -75,7 +75,8 @@ OPTIONS = dict(starts=3, posterior_samples=20, threads=1)
 @pytest.fixture(scope="module")
 def cli_out(case, afsim_cli):
     out = case / "out"
-    run_cli(afsim_cli, "calibrate", str(case / "cal.toml"), "--out", str(out), "--starts", "3",
+    run_cli(afsim_cli, "calibrate", str(case / "cal.toml"), "--out", str(out), "--no-figures",
+            "--starts", "3",
             "--posterior-samples", "20", "--threads", "1", "--quiet")
     return out
 
@@ -289,7 +290,7 @@ def test_bad_options(call, message):
 
 def cli_warnings(cli, path, *args):
     p = run_cli(cli, "calibrate", str(path), "--out", str(path.parent / (path.stem + "-out")),
-                "--quiet", *args)
+                "--quiet", "--no-figures", *args)
     prefix = "afsim: warning: "
     return [l[len(prefix):] for l in p.stderr.splitlines() if l.startswith(prefix)]
 
@@ -372,11 +373,13 @@ def test_a_failed_start_is_a_user_warning_and_every_start_failed_a_simulation_er
     assert str(e.value) == expected.replace(str(path), "calibration")
 
 
-def test_a_solver_looser_than_validated_is_a_user_warning(case):
-    # Not a warning of the CLI's calibrate: afsim.run's, worded for the base config.
+def test_a_solver_looser_than_validated_is_a_user_warning(case, afsim_cli):
+    # The CLI's calibrate says it too, worded for the base config (there is no --set).
     (case / "dopri5.toml").write_text(BASE + '[solver]\nmethod = "dopri5"\n')
     d = calibration_dict(base="dopri5.toml", fit={"max_iterations": 1})
     got = caught_warnings(lambda: afsim.calibrate(d, directory=case, threads=1))
+    (case / "dopri5-cal.toml").write_text(afsim.calibration_toml(d))
+    assert cli_warnings(afsim_cli, case / "dopri5-cal.toml", "--threads", "1")[0] == got[0]
     assert got[0] == (
         'solver.method = "dopri5" runs at rtol 0.0001, atol 0.0001, looser than its validated '
         'rtol 1e-06, atol 1e-06 (every mean index within 0.1 % of the reference; '

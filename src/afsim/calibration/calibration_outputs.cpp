@@ -347,29 +347,38 @@ CalibrationFigureInputs calibration_figure_inputs(const CalibrationFile& file,
   return in;
 }
 
+CalibrationTexts calibration_texts(const CalibrationFile& file, const MultistartResult& result,
+                                   const CalibrationRunInfo& info) {
+  CalibrationTexts t;
+  // The samples first: a singular covariance fails before anything else is made.
+  if (info.posterior_samples > 0)
+    t.samples = samples_csv(
+        file, posterior_samples(file, result.best_fit().estimate, result.uncertainty,
+                                info.posterior_samples, file.base_parameters.simulation.seed));
+  t.fit = fit_csv(file, result);
+  t.markdown = fit_markdown(file, result);
+  t.parameters = parameters_csv(file, result);
+  t.correlation = correlation_csv(file, result);
+  t.starts = starts_csv(file, result);
+  t.history = history_csv(file, result);
+  t.summary = calibration_summary_json(file, result, info);
+  t.toml = calibrated_toml(file, result);
+  return t;
+}
+
 void write_calibration_outputs(const std::filesystem::path& dir, const CalibrationFile& file,
                                const MultistartResult& result, const CalibrationRunInfo& info) {
   // Every file's text first, so a failure (of the loader, say) writes nothing.
-  std::string samples;
-  if (info.posterior_samples > 0)
-    samples = samples_csv(
-        file, posterior_samples(file, result.best_fit().estimate, result.uncertainty,
-                                info.posterior_samples, file.base_parameters.simulation.seed));
-  const std::string fit = fit_csv(file, result), markdown = fit_markdown(file, result),
-                    parameters = parameters_csv(file, result),
-                    correlation = correlation_csv(file, result), starts = starts_csv(file, result),
-                    history = history_csv(file, result),
-                    summary = calibration_summary_json(file, result, info),
-                    toml = calibrated_toml(file, result);
-  write_file_atomically(dir / "fit.csv", fit);
-  write_file_atomically(dir / "fit.md", markdown);
-  write_file_atomically(dir / "parameters.csv", parameters);
-  write_file_atomically(dir / "correlation.csv", correlation);
-  write_file_atomically(dir / "starts.csv", starts);
-  write_file_atomically(dir / "history.csv", history);
-  if (!samples.empty()) write_file_atomically(dir / "samples.csv", samples);
-  write_file_atomically(dir / "summary.json", summary);
-  write_file_atomically(dir / "calibrated.toml", toml);
+  const CalibrationTexts t = calibration_texts(file, result, info);
+  write_file_atomically(dir / "fit.csv", t.fit);
+  write_file_atomically(dir / "fit.md", t.markdown);
+  write_file_atomically(dir / "parameters.csv", t.parameters);
+  write_file_atomically(dir / "correlation.csv", t.correlation);
+  write_file_atomically(dir / "starts.csv", t.starts);
+  write_file_atomically(dir / "history.csv", t.history);
+  if (t.samples) write_file_atomically(dir / "samples.csv", *t.samples);
+  write_file_atomically(dir / "summary.json", t.summary);
+  write_file_atomically(dir / "calibrated.toml", t.toml);
 }
 
 }  // namespace afsim

@@ -5,8 +5,8 @@
 //                    residual in SDs at the start and at the estimate
 //   fit.md           the same and the parameters as Markdown tables, with the verdicts in words
 //   parameters.csv   each parameter: key, scale, lower, upper, start, estimate, sd, ci95_lower,
-//                    ci95_upper (Gauss-Newton, uncertainty.hpp; inf when the data cannot
-//                    separate the parameters), at_bound (the estimate within 1 % of the range
+//                    ci95_upper (Gauss-Newton, uncertainty.hpp; nan when J^T J is
+//                    singular: infinite SDs), at_bound (the estimate within 1 % of the range
 //                    from a bound)
 //   correlation.csv  the parameters' correlation matrix (nan when singular or at a bound)
 //   starts.csv       every start: number, origin (file or hypercube), status, its start and
@@ -22,6 +22,7 @@
 //                    approximation, one per line, in the design format of `afsim sweep --design`
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -58,6 +59,15 @@ std::string samples_csv(const CalibrationFile& file,
 /// parameters' short names, their correlations, and the cost and evaluations as the subtitle.
 CalibrationFigureInputs calibration_figure_inputs(const CalibrationFile& file,
                                                   const MultistartResult& result);
+
+/// Every file's text (samples only when info.posterior_samples > 0, drawn with the file's seed:
+/// posterior_samples, which throws for a singular covariance, so nothing is made then).
+struct CalibrationTexts {
+  std::string fit, markdown, parameters, correlation, starts, history, summary, toml;
+  std::optional<std::string> samples;
+};
+CalibrationTexts calibration_texts(const CalibrationFile& file, const MultistartResult& result,
+                                   const CalibrationRunInfo& info);
 
 /// Writes every file above into `dir` (which exists), each atomically; samples.csv when
 /// info.posterior_samples > 0 (drawn with the file's seed: posterior_samples).
