@@ -74,6 +74,14 @@ file(READ "${CMAKE_SOURCE_DIR}/data/reference/anselmino2015_table1.csv" AFSIM_RE
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/data/reference/anselmino2015_table1.csv")
 configure_file(cmake/embedded_data.cpp.in "${CMAKE_BINARY_DIR}/generated/embedded_data.cpp" @ONLY)
 configure_file(cmake/version.hpp.in "${CMAKE_BINARY_DIR}/generated/afsim/version.hpp" @ONLY)
+# The git commit of the build (version.hpp, build_commit()): written now, so the file exists,
+# and again at every build, which rewrites it only when the commit changed.
+set(AFSIM_BUILD_COMMIT_CPP "${CMAKE_BINARY_DIR}/generated/build_commit.cpp")
+set(AFSIM_WRITE_BUILD_COMMIT "${CMAKE_COMMAND}" "-DSOURCE_DIR=${CMAKE_SOURCE_DIR}"
+  "-DOUTPUT=${AFSIM_BUILD_COMMIT_CPP}" -P "${CMAKE_SOURCE_DIR}/cmake/write_build_commit.cmake")
+execute_process(COMMAND ${AFSIM_WRITE_BUILD_COMMIT})
+add_custom_target(afsim_build_commit COMMAND ${AFSIM_WRITE_BUILD_COMMIT}
+  BYPRODUCTS "${AFSIM_BUILD_COMMIT_CPP}" VERBATIM)
 
 # The library is one static target per layer (ARCHITECTURE.md), each linking only the layers
 # below it: afsim_layer(NAME DEPENDS ...) builds src/afsim/NAME/*.cpp into afsim_NAME. The graph
@@ -94,8 +102,10 @@ function(afsim_layer name)
   set(AFSIM_LAYERS ${AFSIM_LAYERS} ${name} PARENT_SCOPE)
 endfunction()
 
-afsim_layer(model)
-target_include_directories(afsim_model PUBLIC "${CMAKE_SOURCE_DIR}/src" "${CMAKE_BINARY_DIR}/generated")
+afsim_layer(model EXTRA_SOURCES "${AFSIM_BUILD_COMMIT_CPP}")
+add_dependencies(afsim_model afsim_build_commit)
+target_include_directories(afsim_model PUBLIC "$<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/src>"
+  "$<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated>" "$<INSTALL_INTERFACE:include>")
 afsim_layer(rhythm DEPENDS model)
 afsim_layer(solver DEPENDS model)
 target_link_libraries(afsim_solver PUBLIC SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared
@@ -116,9 +126,11 @@ target_link_libraries(afsim_calibration PRIVATE Ceres::ceres)
 file(WRITE "${CMAKE_BINARY_DIR}/generated/afsim_layers.txt"
   "# layer: the layers its target links (CMakeLists.txt afsim_layer), bottom to top\n${AFSIM_LAYER_GRAPH}")
 
-# afsim_core: the whole library, for the programs (app/, python/, bench/, tests/, fuzz/).
+# afsim_core: the whole library, for the programs (app/, python/, bench/, tests/, fuzz/), and
+# afsim::afsim for a project that uses the installed library (find_package(afsim)).
 add_library(afsim_core INTERFACE)
 target_link_libraries(afsim_core INTERFACE afsim_calibration)
+add_library(afsim::afsim ALIAS afsim_core)
 
 # MPI (Debian libopenmpi-dev, openmpi-bin): `mpirun -n K afsim sweep ...` spreads the cases of a
 # sweep over ranks (src/afsim/sweep/mpi_pool.*, docs/sweeps.md). Optional: without it the build
@@ -152,6 +164,40 @@ foreach(src IN LISTS AFSIM_APP_SOURCES)
   endif()
 endforeach()
 
+# cmake --install BUILD [--prefix P] (docs/install.md): bin/afsim; the library as static
+# archives, one per layer (lib/libafsim_*.a: the layers the programs link, no shared-library ABI
+# to keep stable between versions, and a consumer links only the layers it uses); the headers
+# (include/afsim/...); and the CMake package (lib/cmake/afsim: afsimConfig.cmake finds the
+# dependencies, afsimTargets.cmake defines afsim::afsim and afsim::<layer>). Components: cli,
+# dev, and python (python/CMakeLists.txt); CPack makes a .deb of each (below).
+# Not from a fuzz build (its TOML target is a local header-only build of the parser).
+if(NOT AFSIM_FUZZ)
+  include(GNUInstallDirs)
+  include(CMakePackageConfigHelpers)
+  install(TARGETS afsim RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}" COMPONENT cli)
+  set(AFSIM_EXPORTED_TARGETS afsim_core)
+  foreach(layer IN LISTS AFSIM_LAYERS)
+    set_target_properties(afsim_${layer} PROPERTIES EXPORT_NAME ${layer})
+    list(APPEND AFSIM_EXPORTED_TARGETS afsim_${layer})
+  endforeach()
+  set_target_properties(afsim_core PROPERTIES EXPORT_NAME afsim)
+  install(TARGETS ${AFSIM_EXPORTED_TARGETS} EXPORT afsimTargets
+    ARCHIVE DESTINATION "${CMAKE_INSTALL_LIBDIR}" COMPONENT dev)
+  install(DIRECTORY "${CMAKE_SOURCE_DIR}/src/afsim" DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}"
+    COMPONENT dev FILES_MATCHING PATTERN "*.hpp")
+  install(FILES "${CMAKE_BINARY_DIR}/generated/afsim/version.hpp"
+    DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}/afsim" COMPONENT dev)
+  set(AFSIM_CMAKE_DIR "${CMAKE_INSTALL_LIBDIR}/cmake/afsim")
+  install(EXPORT afsimTargets NAMESPACE afsim:: DESTINATION "${AFSIM_CMAKE_DIR}" COMPONENT dev)
+  set(AFSIM_CONFIG_WITH_MPI ${MPI_CXX_FOUND})
+  configure_package_config_file(cmake/afsimConfig.cmake.in
+    "${CMAKE_BINARY_DIR}/afsimConfig.cmake" INSTALL_DESTINATION "${AFSIM_CMAKE_DIR}")
+  write_basic_package_version_file("${CMAKE_BINARY_DIR}/afsimConfigVersion.cmake"
+    COMPATIBILITY SameMinorVersion)
+  install(FILES "${CMAKE_BINARY_DIR}/afsimConfig.cmake" "${CMAKE_BINARY_DIR}/afsimConfigVersion.cmake"
+    DESTINATION "${AFSIM_CMAKE_DIR}" COMPONENT dev)
+endif()
+
 if(AFSIM_FUZZ)
   # A fuzz build directory holds the fuzz targets only (tests and benchmarks are built and
   # run by the normal and the AFSIM_SANITIZE builds).
@@ -176,4 +222,36 @@ if(AFSIM_BUILD_BENCH AND NOT AFSIM_FUZZ)
   if(benchmark_FOUND)
     add_subdirectory(bench)
   endif()
+endif()
+
+# cpack -G DEB (in the build directory): one Debian package per install component (docs/install.md):
+# afsim (the program), afsim-dev (archives, headers, CMake package) and python3-afsim (the
+# module), their shared-library dependencies found by dpkg-shlibdeps (Debian dpkg-dev).
+if(NOT AFSIM_FUZZ)
+  set(CPACK_GENERATOR DEB)
+  set(CPACK_PACKAGE_NAME afsim)
+  set(CPACK_PACKAGE_VERSION "${PROJECT_VERSION}")
+  set(CPACK_PACKAGE_VENDOR "afsim")
+  set(CPACK_PACKAGE_CONTACT "afsim developers <afsim@users.noreply.github.com>")
+  set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
+    "lumped-parameter simulator of the human circulation in atrial fibrillation")
+  set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+  set(CPACK_DEB_COMPONENT_INSTALL ON)
+  set(CPACK_COMPONENTS_ALL cli dev python)
+  set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+  set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+  set(CPACK_DEBIAN_PACKAGE_SECTION science)
+  set(CPACK_DEBIAN_CLI_PACKAGE_NAME afsim)
+  set(CPACK_DEBIAN_CLI_PACKAGE_SUGGESTS "gnuplot-nox")
+  set(CPACK_DEBIAN_DEV_PACKAGE_NAME afsim-dev)
+  # Static archives: a consumer links their dependencies itself (afsimConfig.cmake finds them).
+  set(CPACK_DEBIAN_DEV_PACKAGE_DEPENDS "libsundials-dev, libeigen3-dev, libtomlplusplus-dev, \
+nlohmann-json3-dev, libssl-dev, libceres-dev, cmake")
+  set(CPACK_DEBIAN_PYTHON_PACKAGE_NAME python3-afsim)
+  set(CPACK_DEBIAN_PYTHON_PACKAGE_DEPENDS "python3, python3-numpy, python3-pandas, python3-matplotlib")
+  set(CPACK_DEBIAN_PYTHON_PACKAGE_SECTION python)
+  include(CPack)
+  cpack_add_component(cli DISPLAY_NAME "afsim program")
+  cpack_add_component(dev DISPLAY_NAME "afsim library, headers and CMake package")
+  cpack_add_component(python DISPLAY_NAME "afsim Python module")
 endif()

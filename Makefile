@@ -21,8 +21,10 @@ $(BUILD)/CMakeCache.txt: | deps
 build: deps $(BUILD)/CMakeCache.txt
 	cmake --build $(BUILD) -j $(JOBS)
 
-## The paper's study with its defaults (AF, 50-130 bpm, 5000 beats each) into results/.
-study: build
+## The paper's study with its defaults (AF, 50-130 bpm, 5000 beats each) into results/. Builds the
+## afsim program only (not the tests, benchmarks or the Python module): a first result in minutes.
+study: deps $(BUILD)/CMakeCache.txt
+	cmake --build $(BUILD) -j $(JOBS) --target afsim
 	$(BUILD)/afsim study --out results
 
 ## Every test (unit, physics, CLI, fidelity).

@@ -33,7 +33,7 @@ int main(int argc, char** argv) {
   CLI::App app{
       "afsim: lumped-parameter simulator of the human circulation in atrial fibrillation and "
       "sinus rhythm (reimplementation of Anselmino et al. 2015, PLoS ONE 10(3): e0119868)"};
-  app.set_version_flag("--version", std::string("afsim ") + afsim::kVersion);
+  app.set_version_flag("--version", std::string("afsim ") + afsim::version_text());
   app.require_subcommand(0, 1);
   // Every option shows its default in --help (subcommands inherit the option defaults).
   app.option_defaults()->always_capture_default();

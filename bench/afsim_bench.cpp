@@ -289,7 +289,7 @@ std::unique_ptr<afsim::Stepper> make_rk4_stepper(const Parameters& p, double dt_
 void print_header(const Options& o, const Parameters& p0, const std::vector<MethodSetting>& ms,
                   int argc, char** argv) {
   std::cout << "afsim_bench: whole-run benchmark, every method in one run (BENCHMARKS.md)\n"
-            << "  version   afsim " << afsim::kVersion << "\n"
+            << "  version   afsim " << afsim::version_text() << "\n"
             << "  date      " << utc_now() << "\n"
             << "  command   " << command_line(argc, argv) << "\n"
             << "  hardware  " << hardware_line() << ", load average " << load_average()

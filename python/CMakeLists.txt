@@ -51,9 +51,11 @@ foreach(f IN LISTS AFSIM_PYTHON_FILES)
   configure_file("${CMAKE_CURRENT_SOURCE_DIR}/afsim/${f}" "${AFSIM_PYTHON_DIR}/afsim/${f}" COPYONLY)
 endforeach()
 
-# cmake --install <build> [--prefix P]: the package to P/<AFSIM_PYTHON_INSTALL_DIR>/afsim.
-set(AFSIM_PYTHON_INSTALL_DIR
-  "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/site-packages"
+# cmake --install <build> [--prefix P]: the package to P/<AFSIM_PYTHON_INSTALL_DIR>/afsim, by
+# default Debian's directory of packages, lib/python3/dist-packages, which /usr/bin/python3
+# searches under /usr (the .deb of CPack installs there). Elsewhere: PYTHONPATH=P/lib/python3/
+# dist-packages, or `pip install .` into a venv (docs/python.md).
+set(AFSIM_PYTHON_INSTALL_DIR "lib/python3/dist-packages"
   CACHE STRING "Directory (relative to the install prefix, or absolute) of the afsim package")
 install(TARGETS _afsim LIBRARY DESTINATION "${AFSIM_PYTHON_INSTALL_DIR}/afsim" COMPONENT python)
 list(TRANSFORM AFSIM_PYTHON_FILES PREPEND "${CMAKE_CURRENT_SOURCE_DIR}/afsim/")

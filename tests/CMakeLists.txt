@@ -102,3 +102,12 @@ if(Python3_Interpreter_FOUND AND NOT AFSIM_SANITIZE)
   set_tests_properties(doc_numbers_detects_drift PROPERTIES PASS_REGULAR_EXPRESSION
     "drifted-numbers.md:6: quotes 9.99, run r gives 1.00.*prints: hr_bpm = 60.0  # bpm.*2 problems")
 endif()
+
+# Installing (docs/install.md): the installed program and a find_package(afsim) consumer
+# (examples/cpp), and the Debian packages of CPack. Label install; RUN_SERIAL-free: each works
+# in its own temporary directory.
+add_test(NAME install_consumer COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/install/install_and_consume.sh"
+  "${CMAKE_SOURCE_DIR}" "${CMAKE_BINARY_DIR}")
+add_test(NAME deb_packages COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/install/deb_packages.sh"
+  "${CMAKE_BINARY_DIR}" "${PROJECT_VERSION}")
+set_tests_properties(install_consumer deb_packages PROPERTIES LABELS install COST 20)

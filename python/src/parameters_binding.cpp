@@ -120,6 +120,7 @@ void warn_if_tolerance_unvalidated(const Parameters& p) {
 
 void register_parameters(py::module_& m) {
   m.attr("__version__") = kVersion;
+  m.attr("__commit__") = build_commit();
   m.def("presets", &preset_names, "Names of the shipped presets.");
   m.def("parameter_keys", &parameter_keys, "Every configuration key, dotted.");
   m.def(

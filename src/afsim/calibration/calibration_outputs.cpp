@@ -149,7 +149,7 @@ std::string fit_markdown(const CalibrationFile& file, const MultistartResult& re
   const ParameterUncertainty& u = result.uncertainty;
   std::ostringstream os;
   os << "# afsim calibrate " << file.source.string() << "\n\n"
-     << "afsim " << kVersion << ", base " << file.base_name << ", seed "
+     << "afsim " << version_text() << ", base " << file.base_name << ", seed "
      << file.base_parameters.simulation.seed << ", " << file.base_parameters.simulation.beats
      << " beats per evaluation. Best of " << result.starts.size() << " start"
      << (result.starts.size() == 1 ? "" : "s") << ": start " << result.best + 1 << " ("
@@ -212,6 +212,7 @@ std::string calibration_summary_json(const CalibrationFile& file, const Multista
   const Parameters& p = file.base_parameters;
   nlohmann::json j;
   j["version"] = kVersion;
+  j["commit"] = build_commit();
   j["command"] = "calibrate";
   j["file"] = file.source.string();
   j["base"] = file.base_name;
@@ -287,7 +288,7 @@ std::string calibrated_toml(const CalibrationFile& file, const MultistartResult&
   const FitResult& r = result.best_fit();
   const Parameters p = TargetResiduals(file).parameters_at(r.estimate, 0);
   std::ostringstream os;
-  os << "# afsim " << kVersion << " calibrate " << file.source.string() << ": the estimate";
+  os << "# afsim " << version_text() << " calibrate " << file.source.string() << ": the estimate";
   for (std::size_t j = 0; j < file.parameters.size(); ++j)
     os << (j ? ", " : " ") << file.parameters[j].key << " = " << number(r.estimate[j]);
   os << ".\n# A complete config: afsim run --config THIS_FILE";
@@ -311,8 +312,8 @@ std::string samples_csv(const CalibrationFile& file,
   const std::string csv = design_to_csv(d);
   const auto header_end = csv.find('\n') + 1;
   std::ostringstream os;
-  os << csv.substr(0, header_end) << "# afsim " << kVersion << " calibrate " << file.source.string()
-     << ": " << samples.size()
+  os << csv.substr(0, header_end) << "# afsim " << version_text() << " calibrate "
+     << file.source.string() << ": " << samples.size()
      << " parameter sets from the Laplace approximation at the estimate (seed "
      << file.base_parameters.simulation.seed << "); afsim sweep --design THIS_FILE\n"
      << csv.substr(header_end);

@@ -42,8 +42,8 @@ std::vector<std::string> calibration_warnings(const CalibrationFile& file,
     if (!u.at_bound[j]) continue;
     const auto& c = file.parameters[j];
     std::ostringstream os;  // 6 significant digits, whatever came before
-    os << c.key << " = " << best.estimate[j] << " is at a bound of [" << c.lower << ", "
-       << c.upper << "]: its interval is one-sided; widen the bounds or fix it";
+    os << c.key << " = " << best.estimate[j] << " is at a bound of [" << c.lower << ", " << c.upper
+       << "]: its interval is one-sided; widen the bounds or fix it";
     out.push_back(os.str());
   }
   return out;

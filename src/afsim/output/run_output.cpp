@@ -79,7 +79,7 @@ nlohmann::json recorded_rr_to_json(const RrSeries& r) {
 
 std::string csv_provenance(const Parameters& p) {
   std::ostringstream os;
-  os << "# afsim " << kVersion << " preset=" << p.name << " seed=" << p.simulation.seed
+  os << "# afsim " << version_text() << " preset=" << p.name << " seed=" << p.simulation.seed
      << " rhythm=" << to_string(p.rhythm.kind) << " hr_bpm=" << p.rhythm.hr_bpm << "\n";
   if (p.rhythm.recorded)
     os << "# recorded_rr=" << recorded_rr_to_json(*p.rhythm.recorded).dump() << "\n";
@@ -90,6 +90,7 @@ std::string csv_provenance(const Parameters& p) {
 nlohmann::json summary_to_json(const RunSummary& s, const Parameters& p) {
   nlohmann::json j;
   j["version"] = kVersion;
+  j["commit"] = build_commit();
   j["preset"] = p.name;
   j["seed"] = p.simulation.seed;
   j["random_stream"] = s.stream_id;

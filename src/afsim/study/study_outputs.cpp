@@ -10,7 +10,7 @@ namespace afsim {
 
 std::string study_provenance(const std::string& command, const Parameters& base) {
   std::ostringstream prov;
-  prov << "afsim " << kVersion << ' ' << command << ": preset=" << base.name
+  prov << "afsim " << version_text() << ' ' << command << ": preset=" << base.name
        << " rhythm=" << to_string(base.rhythm.kind) << " beats=" << base.simulation.beats
        << " transient=" << base.simulation.transient_beats << " seed=" << base.simulation.seed
        << " stream=round(1000 hr_bpm) (afsim run --study-stream)";
@@ -33,6 +33,7 @@ nlohmann::json common_json(const Parameters& base, const std::vector<double>& hr
                            double wall_seconds) {
   nlohmann::json j;
   j["version"] = kVersion;
+  j["commit"] = build_commit();
   j["preset"] = base.name;
   j["seed"] = base.simulation.seed;
   j["beats"] = base.simulation.beats;

@@ -268,6 +268,7 @@ nlohmann::json manifest(const SweepPlan& plan, const std::vector<Parameters>& ca
                         const SweepResult* result) {
   nlohmann::json m;
   m["afsim_version"] = kVersion;
+  m["afsim_commit"] = build_commit();
   m["status"] = status;
   nlohmann::json design = plan.origin.is_object() ? plan.origin : nlohmann::json::object();
   design["columns"] = plan.design.columns;
