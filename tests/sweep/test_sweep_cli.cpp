@@ -3,6 +3,7 @@
 // sweep goes on (exit 1), and a malformed design is one FILE:LINE:COLUMN message, exit 2, no
 // output.
 #include <gtest/gtest.h>
+#include <signal.h>
 
 #include <chrono>
 #include <set>
@@ -129,6 +130,37 @@ TEST_F(SweepCli, ADesignFileCrossedWithAGridRunsEveryRowAtEveryPoint) {
   EXPECT_NE(bad.err.find("bad.csv column heart.lv.E_active_mmHg_per_ml: case 1 (-1.0): "),
             std::string::npos)
       << bad.err;
+}
+
+TEST_F(SweepCli, ASecondWriterOfARunningSweepIsRefused) {
+  const fs::path out = root_ / "s";
+  {
+    // A sweep long enough to be running while the others try (one thread, 4 long cases).
+    testing_support::Process first({"sweep", "--grid", "hr=60:90:4", "--beats", "200000",
+                                    "--threads", "1", "--quiet", "--out", out.string()},
+                                   root_);
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    while (!fs::exists(out / "manifest.json") && std::chrono::steady_clock::now() < deadline)
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    ASSERT_TRUE(fs::exists(out / "manifest.json")) << "the first sweep did not start";
+    const std::string manifest = read_text(out / "manifest.json");
+    const std::string message = out.string() + " is being written by another afsim (pid " +
+                                std::to_string(first.pid()) + ")";
+    for (const std::vector<std::string>& second :
+         {std::vector<std::string>{"sweep", "--resume", out.string(), "--quiet"},
+          std::vector<std::string>{"sweep", "--grid", "hr=60:90:2", "--beats", "2", "--quiet",
+                                   "--out", out.string()},
+          std::vector<std::string>{"run", "--beats", "2", "--quiet", "--out", out.string()}}) {
+      const auto r = afsim(second);
+      EXPECT_EQ(r.exit_code, 2) << r.err;
+      EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+    }
+    EXPECT_EQ(read_text(out / "manifest.json"), manifest);  // untouched
+    ::kill(first.pid(), SIGKILL);
+    first.wait();
+  }
+  // That the kernel releases a killed sweep's lock, so that --resume finishes it, is
+  // ResumeAfterSigkillRunsOnlyWhatIsMissing below.
 }
 
 TEST_F(SweepCli, ThreadedAndMpiRunsWriteIdenticalCasesCsv) {

@@ -14,6 +14,7 @@
 #include "afsim/analysis/index_catalog.hpp"
 #include "afsim/input/rr_file.hpp"
 #include "afsim/output/atomic_file.hpp"
+#include "afsim/output/output_directory.hpp"
 #include "afsim/output/run_output.hpp"
 #include "afsim/sweep/case_parameters.hpp"
 #include "afsim/sweep/cases_table.hpp"
@@ -321,6 +322,12 @@ SweepResult run_sweep(const SweepPlan& plan, const SweepSettings& settings) {
   for (const auto& p : cases) fingerprints.push_back(parameters_fingerprint(p));
   const auto manifest_path = plan.out / "manifest.json";
   std::vector<std::optional<CaseRecord>> records(cases.size());
+  // One writer per directory (output_directory.hpp): a second sweep, or a --resume of this one
+  // while it runs, is refused before it reads or changes anything; the kernel releases the lock
+  // however this process ends, so a killed sweep resumes. Only here, on rank 0 under MPI: the
+  // other ranks send their records to it.
+  if (!settings.resume) prepare_output_directory(plan.out);
+  const OutputDirectoryLock lock(plan.out);
   if (settings.resume) {
     records = load_finished_cases(plan, fingerprints);
     std::filesystem::create_directories(plan.out / "cases");
@@ -338,7 +345,6 @@ SweepResult run_sweep(const SweepPlan& plan, const SweepSettings& settings) {
                         ": already holds a sweep (manifest.json): finish it with afsim sweep "
                         "--resume " +
                         plan.out.string() + ", or choose another --out");
-    prepare_output_directory(plan.out);
     std::filesystem::create_directories(plan.out / "cases", ec);
     if (ec) throw OutputError((plan.out / "cases").string() + ": " + ec.message());
     write_file_atomically(plan.out / "design.csv", design_to_csv(plan.design));
