@@ -63,6 +63,21 @@ sd = 1
   return load_calibration_file(dir / "cal.toml");
 }
 
+/// The mitral valve's maximum opening angle in [1, UPPER] deg fitted to a stroke volume of
+/// 90 +- 1 ml (20 beats after 10 transient at 75 bpm, seed 3); `upper_and_start` ends its
+/// [[parameter]] table ("upper = 89\n", optionally "start = ...\n").
+CalibrationFile mitral_angle_case(const std::filesystem::path& dir,
+                                  const std::string& upper_and_start) {
+  std::ofstream(dir / "base.toml") << "base = \"anselmino2015-af\"\n[simulation]\n"
+                                   << "transient_beats = 10\n";
+  std::ofstream(dir / "cal.toml") << "base = \"base.toml\"\nbeats = 20\nseed = 3\nhr_bpm = [75]\n\n"
+                                  << "[[parameter]]\nkey = \"valves.mitral.theta_max_deg\"\n"
+                                  << "lower = 1\n"
+                                  << upper_and_start
+                                  << "\n[[target]]\nindex = \"SV\"\nvalue = 90\nsd = 1\n";
+  return load_calibration_file(dir / "cal.toml");
+}
+
 TEST(CalibrationFitUnits, NormalisedCoordinatesRoundTrip) {
   CalibrationParameter lin{"k", 1.5, 3.5, ParameterScale::linear, 2, ""};
   CalibrationParameter log{"k", 0.25, 1.0, ParameterScale::log, 0.5, ""};
@@ -211,24 +226,7 @@ TEST_F(CalibrationFit, AFailedEvaluationIsAFailedStepAndTheFitGoesOn) {
   // The mitral valve's opening angle: below theta_min_deg (5 deg) the loader refuses the set, and
   // the first step toward the target stroke volume (larger: a smaller opening angle) lands at
   // the lower bound, 1 deg, there. Ceres shrinks the step and finds the angle that meets it.
-  std::ofstream(root_ / "base.toml") << "base = \"anselmino2015-af\"\n[simulation]\n"
-                                     << "transient_beats = 10\n";
-  std::ofstream(root_ / "cal.toml") << R"(base = "base.toml"
-beats = 20
-seed = 3
-hr_bpm = [75]
-
-[[parameter]]
-key = "valves.mitral.theta_max_deg"
-lower = 1
-upper = 89
-
-[[target]]
-index = "SV"
-value = 90
-sd = 1
-)";
-  const FitResult r = fit_calibration(load_calibration_file(root_ / "cal.toml"));
+  const FitResult r = fit_calibration(mitral_angle_case(root_, "upper = 89\n"));
   ASSERT_GE(r.failed_evaluations, 1u);
   std::size_t failed = 0;
   for (const auto& h : r.history)
@@ -272,25 +270,7 @@ TEST_F(CalibrationFit, AFailedStartIsRecordedAndTheOthersGoOn) {
   // theta_max in [1, 9] deg from 8.5: the hypercube's two points lie in [1, 5) and [5, 9); the
   // first is below theta_min_deg (5 deg), where the loader refuses the set, so that start fails
   // at its own point. The target (SV 90 ml) pulls the angle to its upper bound.
-  std::ofstream(root_ / "base.toml") << "base = \"anselmino2015-af\"\n[simulation]\n"
-                                     << "transient_beats = 10\n";
-  std::ofstream(root_ / "cal.toml") << R"(base = "base.toml"
-beats = 20
-seed = 3
-hr_bpm = [75]
-
-[[parameter]]
-key = "valves.mitral.theta_max_deg"
-lower = 1
-upper = 9
-start = 8.5
-
-[[target]]
-index = "SV"
-value = 90
-sd = 1
-)";
-  const CalibrationFile f = load_calibration_file(root_ / "cal.toml");
+  const CalibrationFile f = mitral_angle_case(root_, "upper = 9\nstart = 8.5\n");
   MultistartOptions options;
   options.starts = 3;
   const MultistartResult r = fit_from_starts(f, options);

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -17,6 +18,26 @@
 namespace afsim::testing_support {
 
 using Rows = std::vector<std::vector<double>>;
+
+/// Sets PATH for the lifetime of the object and restores it afterwards.
+class PathOverride {
+ public:
+  explicit PathOverride(const std::string& value) {
+    if (const char* old = std::getenv("PATH")) old_ = old;
+    ::setenv("PATH", value.c_str(), 1);
+  }
+  ~PathOverride() {
+    if (old_)
+      ::setenv("PATH", old_->c_str(), 1);
+    else
+      ::unsetenv("PATH");
+  }
+  PathOverride(const PathOverride&) = delete;
+  PathOverride& operator=(const PathOverride&) = delete;
+
+ private:
+  std::optional<std::string> old_;
+};
 
 /// The blocks of a .dat file (separated by two blank lines, gnuplot's `index`), each the
 /// non-comment rows split on whitespace ("NaN" read as NaN).

@@ -20,31 +20,13 @@
 namespace afsim {
 namespace {
 
+using testing_support::PathOverride;
+
 namespace fs = std::filesystem;
 using testing_support::dat_rows;
 using testing_support::read_text;
 
 const double kNan = std::nan("");
-
-/// Sets PATH for the lifetime of the object and restores it afterwards.
-class PathOverride {
- public:
-  explicit PathOverride(const std::string& value) {
-    if (const char* old = std::getenv("PATH")) old_ = old;
-    ::setenv("PATH", value.c_str(), 1);
-  }
-  ~PathOverride() {
-    if (old_)
-      ::setenv("PATH", old_->c_str(), 1);
-    else
-      ::unsetenv("PATH");
-  }
-  PathOverride(const PathOverride&) = delete;
-  PathOverride& operator=(const PathOverride&) = delete;
-
- private:
-  std::optional<std::string> old_;
-};
 
 /// The 3-target, 2-parameter case whose percentages are worked out by hand below.
 CalibrationFigureInputs three_targets() {

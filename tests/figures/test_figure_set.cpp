@@ -19,6 +19,8 @@
 namespace afsim {
 namespace {
 
+using testing_support::PathOverride;
+
 namespace fs = std::filesystem;
 using namespace testing_support;
 
@@ -31,26 +33,6 @@ FigureJob line_job(const std::string& name) {
                                          "plot '" + name + ".dat' using 1:2 with lines");
   return j;
 }
-
-/// Sets PATH for the lifetime of the object and restores it afterwards.
-class PathOverride {
- public:
-  explicit PathOverride(const std::string& value) {
-    if (const char* old = std::getenv("PATH")) old_ = old;
-    ::setenv("PATH", value.c_str(), 1);
-  }
-  ~PathOverride() {
-    if (old_)
-      ::setenv("PATH", old_->c_str(), 1);
-    else
-      ::unsetenv("PATH");
-  }
-  PathOverride(const PathOverride&) = delete;
-  PathOverride& operator=(const PathOverride&) = delete;
-
- private:
-  std::optional<std::string> old_;
-};
 
 using FigureSetTest = TempDirFixture;
 

@@ -26,9 +26,12 @@
 #include "afsim/rhythm/random_stream.hpp"
 #include "afsim/rhythm/rr_generator.hpp"
 #include "afsim/study/rate_study.hpp"
+#include "figures/figure_test_support.hpp"
 
 namespace afsim {
 namespace {
+
+using testing_support::PathOverride;
 
 namespace fs = std::filesystem;
 
@@ -88,26 +91,6 @@ std::vector<std::vector<double>> dat_rows(const fs::path& p) {
   }
   return rows;
 }
-
-/// Sets PATH for the lifetime of the object and restores it afterwards.
-class PathOverride {
- public:
-  explicit PathOverride(const std::string& value) {
-    if (const char* old = std::getenv("PATH")) old_ = old;
-    ::setenv("PATH", value.c_str(), 1);
-  }
-  ~PathOverride() {
-    if (old_)
-      ::setenv("PATH", old_->c_str(), 1);
-    else
-      ::unsetenv("PATH");
-  }
-  PathOverride(const PathOverride&) = delete;
-  PathOverride& operator=(const PathOverride&) = delete;
-
- private:
-  std::optional<std::string> old_;
-};
 
 bool has_gnuplot() { return !gnuplot::find_executable("gnuplot").empty(); }
 

@@ -14,6 +14,7 @@ namespace afsim {
 
 namespace {
 
+using gnuplot::double_quoted;
 using gnuplot::gp_string;
 using gnuplot::literal;
 using gnuplot::num;
@@ -32,20 +33,6 @@ constexpr std::size_t kLongestLabel = 40;  // longer labels overflow rather than
 constexpr int kTopPx = 155;                // title, subtitle, key and panel title
 constexpr int kPlotHeightPx = 400;         // of panel (a)
 constexpr double kSin45 = 0.71;            // rotated tick labels: 45 degrees
-
-/// A gnuplot double-quoted string (its escapes: \\ and \"), for text with a newline.
-std::string double_quoted(const std::string& text) {
-  std::string out = "\"";
-  for (char c : text) {
-    if (c == '\n') {
-      out += "\\n";
-      continue;
-    }
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
-  }
-  return out + "\"";
-}
 
 /// Text for a comment line of a data file or script: no line breaks.
 std::string one_line(std::string text) {

@@ -16,6 +16,19 @@ std::string num(double v) {
   return buf;
 }
 
+std::string double_quoted(std::string_view text) {
+  std::string out = "\"";
+  for (char c : text) {
+    if (c == '\n') {
+      out += "\\n";
+      continue;
+    }
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
 std::string gp_string(std::string_view s) {
   std::string out = "'";
   for (std::size_t i = 0; i < s.size(); ++i) {

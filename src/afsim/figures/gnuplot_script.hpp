@@ -22,6 +22,10 @@ std::string num(double v);
 /// starts a <tspan> there, and some renderers (librsvg) drop a leading space of a <tspan>.
 std::string gp_string(std::string_view s);
 
+/// A gnuplot double-quoted string (its escapes: \\ and \"), for text with a line break (a
+/// title over two lines): "\n" inside it is one.
+std::string double_quoted(std::string_view text);
+
 /// Text shown literally in enhanced-text mode (inside a single-quoted string): _ ^ { } @ & ~
 /// are escaped with a backslash.
 std::string literal(std::string_view s);

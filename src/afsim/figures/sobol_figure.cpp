@@ -16,6 +16,7 @@ namespace afsim {
 
 namespace {
 
+using gnuplot::double_quoted;
 using gnuplot::gp_string;
 using gnuplot::literal;
 using gnuplot::num;
@@ -43,20 +44,6 @@ std::string without_unit(const std::string& key) {
     cut = u;
   }
   return key.substr(0, cut);
-}
-
-/// A gnuplot double-quoted string (its escapes: \\ and \"), for text with a newline.
-std::string double_quoted(const std::string& text) {
-  std::string out = "\"";
-  for (char c : text) {
-    if (c == '\n') {
-      out += "\\n";
-      continue;
-    }
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
-  }
-  return out + "\"";
 }
 
 /// The name part of an index's description, without its formula ("stroke volume V_lved -
