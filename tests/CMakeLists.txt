@@ -104,10 +104,13 @@ if(Python3_Interpreter_FOUND AND NOT AFSIM_SANITIZE)
 endif()
 
 # Installing (docs/install.md): the installed program and a find_package(afsim) consumer
-# (examples/cpp), and the Debian packages of CPack. Label install; RUN_SERIAL-free: each works
-# in its own temporary directory.
+# (examples/cpp), and the Debian packages of CPack. Label install; each works in its own
+# temporary directory. Not in the sanitizer build: what is installed is the normal build (an
+# instrumented archive would need the sanitizer runtime in every consumer).
+if(NOT AFSIM_SANITIZE)
 add_test(NAME install_consumer COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/install/install_and_consume.sh"
   "${CMAKE_SOURCE_DIR}" "${CMAKE_BINARY_DIR}")
 add_test(NAME deb_packages COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/install/deb_packages.sh"
   "${CMAKE_BINARY_DIR}" "${PROJECT_VERSION}")
 set_tests_properties(install_consumer deb_packages PROPERTIES LABELS install COST 20)
+endif()
