@@ -27,6 +27,10 @@ PACKAGES=(
   python3-pandas                   # DataFrames of afsim.run/study/compare
   python3-matplotlib               # afsim.plot and examples/python/
   python3-pytest                   # the Python tests (tests/python/, CTest label python)
+  python3-venv python3-setuptools  # pip install . into a venv (docs/python.md): the venv's pip,
+  python3-wheel                    # and the build backend taken from the system
+                                   # (--no-build-isolation: nothing from PyPI)
+  python3-build                    # python3 -m build --no-isolation --wheel (tests/python/)
   libopenmpi-dev openmpi-bin       # optional MPI: afsim sweep/sensitivity across ranks and
                                    # machines (mpirun; the build works without it)
 )
