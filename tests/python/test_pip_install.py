@@ -9,6 +9,7 @@ time (setup.py only builds the up-to-date target _afsim there)."""
 import json
 import os
 import re
+import shutil
 import subprocess
 import sys
 import sysconfig
@@ -23,6 +24,7 @@ import afsim
 # extension's ABI suffix is its. Debian's /usr/bin/python3, with numpy and pandas, here.
 PYTHON = sys.executable
 EXT_NAME = "_afsim" + sysconfig.get_config_var("EXT_SUFFIX")
+# Any AF run: 50 beats give a series of stroke volumes that a wrong build would not repeat.
 RUN_ARGS = dict(hr=80, beats=50, seed=11)
 
 
@@ -129,6 +131,8 @@ def test_missing_debian_package_is_named(venv, source_dir, tmp_path):
     """A machine without libceres-dev: dpkg-query says it is not installed (a stand-in first on
     PATH; the other packages are asked of the real one) and CMake does not find Ceres (its
     find_package disabled), in a new build directory, so setup.py configures it and fails."""
+    real_dpkg_query = shutil.which("dpkg-query")
+    assert real_dpkg_query, "dpkg-query not found (setup.py names missing Debian packages with it)"
     fake_bin = tmp_path / "bin"
     fake_bin.mkdir()
     dpkg_query = fake_bin / "dpkg-query"
@@ -137,7 +141,7 @@ def test_missing_debian_package_is_named(venv, source_dir, tmp_path):
                           'if [ "$last" = libceres-dev ]; then\n'
                           '  echo "dpkg-query: no packages found matching $last" >&2; exit 1\n'
                           'fi\n'
-                          'exec /usr/bin/dpkg-query "$@"\n')
+                          f'exec {real_dpkg_query} "$@"\n')
     dpkg_query.chmod(0o755)
     fresh = tmp_path / "fresh-build"
     env = clean_env(AFSIM_CMAKE_BUILD_DIR=str(fresh),
