@@ -123,6 +123,20 @@ afsim_layer(figures DEPENDS study)
 afsim_layer(sweep DEPENDS figures)
 afsim_layer(calibration DEPENDS sweep)
 target_link_libraries(afsim_calibration PRIVATE Ceres::ceres)
+# Under the sanitizers the library is compiled at -O1, so that the simulations the tests run stay
+# fast enough, except these files: they run for a negligible part of any test (parsing, output
+# text, a sweep's bookkeeping, a 6 x 6 eigenproblem) but their templates (Eigen, nlohmann-json,
+# toml++) are costly to optimise: at -O0 their compile takes about half as long (uncertainty.cpp
+# 15.2 s -> 6.6 s with clang 14 and ASan; BENCHMARKS.md, "CI time").
+if(AFSIM_SANITIZE)
+  set_source_files_properties(
+    src/afsim/calibration/uncertainty.cpp src/afsim/calibration/calibration_outputs.cpp
+    src/afsim/calibration/calibration_file.cpp src/afsim/sweep/sweep_runner.cpp
+    src/afsim/sweep/mpi_pool.cpp src/afsim/sweep/sensitivity.cpp src/afsim/sweep/design.cpp
+    src/afsim/output/run_output.cpp src/afsim/study/study_outputs.cpp
+    src/afsim/input/config_loader.cpp src/afsim/figures/study_figures.cpp
+    PROPERTIES COMPILE_OPTIONS -O0)
+endif()
 file(WRITE "${CMAKE_BINARY_DIR}/generated/afsim_layers.txt"
   "# layer: the layers its target links (CMakeLists.txt afsim_layer), bottom to top\n${AFSIM_LAYER_GRAPH}")
 
@@ -156,6 +170,11 @@ target_link_libraries(afsim PRIVATE afsim_core CLI11::CLI11)
 # all_cores(). A file-local name defined twice in one group is a "redefinition" error: rename
 # it or move the file to the other group.
 set_target_properties(afsim PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE GROUP)
+# Under the sanitizers the program's own code (option parsing, CLI11) at -O0, as the test files:
+# what the tests run in it is the library's simulation, compiled at -O1.
+if(AFSIM_SANITIZE)
+  target_compile_options(afsim PRIVATE -O0)
+endif()
 foreach(src IN LISTS AFSIM_APP_SOURCES)
   if(src MATCHES "/(sweep|sensitivity)_command\\.cpp$")
     set_source_files_properties("${src}" PROPERTIES UNITY_GROUP sweep)

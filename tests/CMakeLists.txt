@@ -52,7 +52,7 @@ foreach(src IN LISTS AFSIM_TEST_SOURCES)
   # about 18 s of CPU, the app, study, figures and sweep ones up to 10 s each); in the normal
   # build the fidelity test (2 s unloaded; the Python tests have a COST in python/CMakeLists.txt).
   set(cost 0)
-  if(AFSIM_SANITIZE AND label STREQUAL "regression")
+  if(AFSIM_SANITIZE AND label MATCHES "^(regression|calibration)$")
     set(cost 30)
   elseif(AFSIM_SANITIZE AND label MATCHES "^(app|study|figures|sweep)$")
     set(cost 10)
@@ -60,7 +60,14 @@ foreach(src IN LISTS AFSIM_TEST_SOURCES)
     set(cost 30)
   endif()
   if(AFSIM_SANITIZE)
-    add_test(NAME ${name} COMMAND ${name} --gtest_brief=1)
+    # The six-parameter known truth is a fit of 28 evaluations (about 35 s of CPU under ASan)
+    # through the same code as the two-parameter fits that run here: it checks numbers, which
+    # the normal build does.
+    set(filter "")
+    if(name STREQUAL "test_calibration_fit")
+      set(filter "--gtest_filter=-*SixParameters*")
+    endif()
+    add_test(NAME ${name} COMMAND ${name} --gtest_brief=1 ${filter})
     set_tests_properties(${name} PROPERTIES LABELS "${label}" COST ${cost})
   else()
     gtest_discover_tests(${name} PROPERTIES LABELS "${label}" COST ${cost} DISCOVERY_TIMEOUT 60)
@@ -99,6 +106,8 @@ if(Python3_Interpreter_FOUND AND NOT AFSIM_SANITIZE)
     "${CMAKE_SOURCE_DIR}/scripts/check-doc-numbers.py" --afsim "$<TARGET_FILE:afsim>"
     tests/docs/drifted-numbers.md)
   set_tests_properties(doc_numbers doc_numbers_detects_drift PROPERTIES LABELS docs)
+  # About 20 s (its runs, two at a time): started among the first, not last.
+  set_tests_properties(doc_numbers PROPERTIES COST 20)
   set_tests_properties(doc_numbers_detects_drift PROPERTIES PASS_REGULAR_EXPRESSION
     "drifted-numbers.md:6: quotes 9.99, run r gives 1.00.*prints: hr_bpm = 60.0  # bpm.*2 problems")
 endif()
