@@ -30,7 +30,9 @@ foreach(src IN LISTS AFSIM_TEST_SOURCES)
   get_filename_component(name "${src}" NAME_WE)
   get_filename_component(dir "${src}" DIRECTORY)
   get_filename_component(label "${dir}" NAME)
-  if(AFSIM_SANITIZE AND label STREQUAL "fidelity")
+  # Not under the sanitizers: the fidelity tests, and the Table 1 calibration (a fit of ~60
+  # evaluations through the code of the other calibration tests: it checks numbers).
+  if(AFSIM_SANITIZE AND (label STREQUAL "fidelity" OR name STREQUAL "test_table1_calibration"))
     continue()
   endif()
   add_executable(${name} "${src}")
