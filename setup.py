@@ -7,6 +7,9 @@ CMakeLists.txt, the one place it is written) and a build_ext that runs CMake (do
     the tests and benchmarks off, for this interpreter (so the extension's ABI suffix is its);
   - AFSIM_CMAKE_BUILD_DIR=DIR: an existing build tree (e.g. the CTest one) is only built, not
     reconfigured; an empty or new DIR is configured as build-pip/ would be;
+  - AFSIM_CMAKE_NO_BUILD=1 with AFSIM_CMAKE_BUILD_DIR: package that tree's extension as it is,
+    without building (the CTest test does this: a build there while other tests import the
+    tree's module, e.g. after a commit changed the build's commit stamp, would relink it);
   - AFSIM_CMAKE_ARGS: more configure arguments (split as a shell would), e.g. a launcher;
   - only the target _afsim is built. The .py files come from python/afsim/.
 
@@ -106,9 +109,12 @@ class CMakeBuild(build_ext):
                 "-DAFSIM_BUILD_TESTS=OFF", "-DAFSIM_BUILD_BENCH=OFF",
                 "-DCMAKE_BUILD_TYPE=Release", f"-DPython3_EXECUTABLE={sys.executable}",
                 *shlex.split(os.environ.get("AFSIM_CMAKE_ARGS", ""))], stream=False)
-        jobs = str(self.parallel or os.cpu_count() or 1)
-        cmake("build", build_dir, ["--build", str(build_dir), "--target", "_afsim", "-j", jobs],
-              stream=True)
+        reuse_as_built = bool(os.environ.get("AFSIM_CMAKE_BUILD_DIR")) and \
+            os.environ.get("AFSIM_CMAKE_NO_BUILD") == "1" and configured
+        if not reuse_as_built:
+            jobs = str(self.parallel or os.cpu_count() or 1)
+            cmake("build", build_dir, ["--build", str(build_dir), "--target", "_afsim", "-j", jobs],
+                  stream=True)
 
         # The extension must be this interpreter's (a reused tree may be another Python's).
         name = "_afsim" + sysconfig.get_config_var("EXT_SUFFIX")

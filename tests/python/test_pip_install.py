@@ -4,7 +4,9 @@ directory and gives the build tree's numbers and the CMake project's version; th
 the extension and the package's .py files; without a Debian package the install names it.
 
 AFSIM_CMAKE_BUILD_DIR points setup.py at this CTest build tree, so nothing is compiled a second
-time (setup.py only builds the up-to-date target _afsim there)."""
+time, and AFSIM_CMAKE_NO_BUILD=1 packages its extension as built: a build there while the other
+Python tests import that extension (after a commit, the commit stamp is rewritten) would relink
+it under them."""
 
 import json
 import os
@@ -78,7 +80,7 @@ def installed(venv, build_dir, source_dir):
     """pip install of the source tree into the venv, reusing the CTest build tree."""
     before = tree_listing(source_dir)
     run([venv / "bin" / "pip", "install", "--no-build-isolation", "--no-index", source_dir],
-        cwd=venv.parent, env=clean_env(AFSIM_CMAKE_BUILD_DIR=str(build_dir)))
+        cwd=venv.parent, env=clean_env(AFSIM_CMAKE_BUILD_DIR=str(build_dir), AFSIM_CMAKE_NO_BUILD="1"))
     assert tree_listing(source_dir) == before, "pip install left files in the source tree"
     return venv
 
@@ -114,7 +116,7 @@ def test_wheel_holds_the_extension_and_the_py_files(build_dir, source_dir, tmp_p
     before = tree_listing(source_dir)
     run([PYTHON, "-m", "build", "--no-isolation", "--wheel", "--outdir",
          tmp_path / "dist", source_dir],
-        cwd=tmp_path, env=clean_env(AFSIM_CMAKE_BUILD_DIR=str(build_dir)))
+        cwd=tmp_path, env=clean_env(AFSIM_CMAKE_BUILD_DIR=str(build_dir), AFSIM_CMAKE_NO_BUILD="1"))
     assert tree_listing(source_dir) == before, "python3 -m build left files in the source tree"
 
     wheels = list((tmp_path / "dist").glob("*.whl"))
