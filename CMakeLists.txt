@@ -134,7 +134,7 @@ if(AFSIM_SANITIZE)
     src/afsim/calibration/calibration_file.cpp src/afsim/sweep/sweep_runner.cpp
     src/afsim/sweep/mpi_pool.cpp src/afsim/sweep/sensitivity.cpp src/afsim/sweep/design.cpp
     src/afsim/output/run_output.cpp src/afsim/study/study_outputs.cpp
-    src/afsim/input/config_loader.cpp src/afsim/figures/study_figures.cpp
+    src/afsim/input/toml_values.cpp src/afsim/figures/study_figures.cpp
     PROPERTIES COMPILE_OPTIONS -O0)
 endif()
 file(WRITE "${CMAKE_BINARY_DIR}/generated/afsim_layers.txt"

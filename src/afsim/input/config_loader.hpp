@@ -88,6 +88,14 @@ Parameters load_parameters_from_text(std::string_view toml, std::string_view sou
 void use_recorded_series(Parameters& p, std::shared_ptr<const RrSeries> series);
 /// Checks relations between values (theta_min < theta_max, HR inside the RR law, ...).
 void validate_parameters(const Parameters& p);
+/// `base` with `overrides` applied over its values, through the loading path of load_parameters:
+/// each value's type and range from the schema, a rhythm's atria, the relations
+/// (validate_parameters). The way to change a loaded set (the rate study's heart rates), so
+/// that every parameter set passes the same checks. A typed override's messages start with
+/// its origin; `context`, if not empty, starts those of the relations (which name no one
+/// value). A recorded rhythm keeps base's series while rr_file, rr_column and rr_unit stay.
+Parameters with_overrides(const Parameters& base, const std::vector<ConfigOverride>& overrides,
+                          std::string_view context = {});
 
 std::vector<std::string> preset_names();
 /// The complete parameter set as a TOML document that load_parameters accepts back.

@@ -39,6 +39,23 @@ struct Range {
 /// path against the directory of the config file that gave it, else the working directory).
 enum class TextKind { plain, path };
 
+/// A visitor's no-op defaults: a visitor that looks at some kinds of key only derives from it
+/// and defines those members (its own hide these).
+struct SchemaVisitor {
+  template <class F>
+  void number(std::string_view, std::string_view, F&, std::string_view, const Range&) {}
+  template <class F>
+  void integer(std::string_view, std::string_view, F&, std::string_view, const Range&) {}
+  template <class F>
+  void seed(std::string_view, std::string_view, F&) {}
+  template <class F>
+  void flag(std::string_view, std::string_view, F&) {}
+  template <class E, class T>
+  void choice(std::string_view, std::string_view, E&, const T&) {}
+  template <class F>
+  void text(std::string_view, std::string_view, F&, TextKind) {}
+};
+
 template <class P, class V>
 void visit_parameters(P& p, V&& v) {
   const Range pos = Range::positive();

@@ -139,14 +139,10 @@ std::vector<StudyRun> rate_study_runs(const Parameters& base, const std::vector<
   // Parameters of every heart rate are resolved and validated before anything runs.
   for (double hr : hr_bpm) {
     StudyRun run;
-    run.params = base;
-    run.params.rhythm.hr_bpm = hr;
     const std::string rate = heart_rate_dir_name(hr).substr(3);
-    try {
-      validate_parameters(run.params);
-    } catch (const ConfigError& e) {
-      throw ConfigError(label_prefix + "--hr " + rate + ": " + e.what());
-    }
+    // Through the loader: the rate's range is the schema's, its messages the loader's.
+    const std::string origin = label_prefix + "--hr " + rate;
+    run.params = with_overrides(base, {ConfigOverride("rhythm.hr_bpm", hr, origin)}, origin);
     run.stream_id = heart_rate_stream_id(hr);
     if (!out.empty()) run.dir = out / heart_rate_dir_name(hr);
     run.label = label_prefix + "heart rate " + rate + " bpm";
