@@ -152,7 +152,7 @@ Command add_compare_command(CLI::App& app) {
   st->model.add_to(cmd, false, false, true);
   cmd->add_option("--hr", st->hrs, "Mean heart rates [bpm], comma-separated")
       ->delimiter(',')
-      ->check(number_in(20.0, 250.0, "bpm"))
+      ->check(number_in_range_of("rhythm.hr_bpm"))
       ->capture_default_str()
       ->excludes(st->model.rr_file_option);
   cmd->add_option("--threads", st->threads, "Runs in parallel (default: all cores)")

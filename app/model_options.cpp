@@ -54,15 +54,15 @@ void ModelOptions::add_to(CLI::App* cmd, bool with_hr, bool with_rhythm, bool wi
                              "Mean heart rate [bpm] (default: the preset's rhythm.hr_bpm; AF's "
                              "default RR law at cv 0.24: 49.4-160.8; "
                              "rhythm.af_law = \"exponential_share\" exists at every rate)")
-                 ->check(number_in(20.0, 250.0, "bpm"));
+                 ->check(number_in_range_of("rhythm.hr_bpm"));
   auto* beats_opt =
       cmd->add_option("--beats", shortcuts.beats,
                       "Beats collected into statistics (default: the preset's simulation.beats)")
-          ->check(whole_number_in(1, 100000000));
+          ->check(whole_number_in_range_of("simulation.beats"));
   cmd->add_option(
          "--transient", shortcuts.transient,
          "Beats simulated and discarded first (default: the preset's simulation.transient_beats)")
-      ->check(whole_number_in(0, 1000000));
+      ->check(whole_number_in_range_of("simulation.transient_beats"));
   cmd->add_option("--seed", shortcuts.seed,
                   "Seed of the random RR intervals (default: the preset's simulation.seed; afsim "
                   "study and compare draw each rate from "

@@ -8,7 +8,10 @@
 #include <cmath>
 #include <cstdint>
 #include <sstream>
+#include <stdexcept>
 #include <string>
+
+#include "afsim/input/schema_keys.hpp"
 
 namespace afsim::app {
 
@@ -60,6 +63,27 @@ inline CLI::Validator number_in(double lo, double hi, const std::string& unit) {
         return {};
       },
       "NUMBER in [" + to_text(lo) + ", " + to_text(hi) + "]" + (unit.empty() ? "" : " " + unit));
+}
+
+/// The closed range of a schema key, for an option that stands for the key (its range lives in
+/// the schema only; the loader checks the value again, as the key's).
+inline Range closed_range_of(std::string_view key) {
+  const Range r = parameter_range(key).range;
+  if (r.min_exclusive || r.max_exclusive || !std::isfinite(r.min) || !std::isfinite(r.max))
+    throw std::logic_error("option check: the range of " + std::string(key) + " is not closed");
+  return r;
+}
+
+/// number_in with the range and unit of the schema's number key `key` ("rhythm.hr_bpm").
+inline CLI::Validator number_in_range_of(std::string_view key) {
+  const Range r = closed_range_of(key);
+  return number_in(r.min, r.max, parameter_range(key).unit);
+}
+
+/// whole_number_in with the range of the schema's integer key `key` ("simulation.beats").
+inline CLI::Validator whole_number_in_range_of(std::string_view key) {
+  const Range r = closed_range_of(key);
+  return whole_number_in(static_cast<std::int64_t>(r.min), static_cast<std::int64_t>(r.max));
 }
 
 }  // namespace afsim::app

@@ -121,7 +121,7 @@ Command add_study_command(CLI::App& app) {
   cmd->add_option("--rr-file", st->rr_file)->group("");  // hidden: see execute()
   cmd->add_option("--hr", st->hrs, "Mean heart rates [bpm], comma-separated")
       ->delimiter(',')
-      ->check(number_in(20.0, 250.0, "bpm"))
+      ->check(number_in_range_of("rhythm.hr_bpm"))
       ->capture_default_str();
   cmd->add_option("--threads", st->threads, "Heart rates run in parallel (default: all cores)")
       ->check(whole_number_in(1, kMaxThreads));

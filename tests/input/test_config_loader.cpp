@@ -12,14 +12,17 @@
 #include <initializer_list>
 #include <iterator>
 #include <map>
+#include <memory>
 #include <set>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "afsim/input/config_loader.hpp"
+#include "afsim/input/rr_file.hpp"
 #include "afsim/model/parameter_schema.hpp"
 #include "afsim/model/parameters.hpp"
+#include "afsim/rhythm/rr_series.hpp"
 #include "support/temp_dir_fixture.hpp"
 
 namespace afsim {
@@ -979,6 +982,57 @@ TEST_F(ConfigLoader, ExampleConfigsSetWhatTheyDocument) {
   EXPECT_DOUBLE_EQ(stiff.heart.lv.E_passive_mmHg_per_ml,
                    2.0 * af_ref.heart.lv.E_passive_mmHg_per_ml);
   EXPECT_DOUBLE_EQ(stiff.heart.lv.E_active_mmHg_per_ml, af_ref.heart.lv.E_active_mmHg_per_ml);
+}
+
+TEST(WithOverrides, ChangesOnlyTheKeysGivenAsTheLoaderWould) {
+  ConfigRequest req;
+  req.preset = "anselmino2015-af";
+  const Parameters af = load_parameters(req);
+  EXPECT_EQ(parameters_to_toml(afsim::with_overrides(af, {})), parameters_to_toml(af));
+  req.overrides = {"rhythm.hr_bpm = 90.5", "rhythm.kind = \"nsr\""};
+  const Parameters loaded = load_parameters(req);
+  const Parameters overridden = afsim::with_overrides(
+      af, {ConfigOverride("rhythm.hr_bpm", 90.5, "--hr"), ConfigOverride("rhythm.kind = \"nsr\"")});
+  // The rhythm brings its atria here too.
+  EXPECT_TRUE(overridden.activation.atria_active);
+  EXPECT_EQ(parameters_to_toml(overridden), parameters_to_toml(loaded));
+}
+
+TEST(WithOverrides, RangesAreTheSchemasAndRelationsNameTheContext) {
+  ConfigRequest req;
+  req.preset = "anselmino2015-af";
+  const Parameters af = load_parameters(req);
+  const auto message = [&](double hr) {
+    try {
+      afsim::with_overrides(af, {ConfigOverride("rhythm.hr_bpm", hr, "AF --hr x")}, "AF --hr x");
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no ConfigError");
+  };
+  EXPECT_EQ(message(300),
+            "AF --hr x: key 'rhythm.hr_bpm' = 300 is out of range: must be [20, 250] bpm");
+  EXPECT_EQ(
+      message(40).rfind("AF --hr x: rhythm.hr_bpm = 40 is outside the range where the AF RR", 0),
+      0u)
+      << message(40);
+}
+
+TEST(WithOverrides, ARecordedSeriesThatIsNoFilePlaysOn) {
+  ConfigRequest req;
+  req.preset = "anselmino2015-af";
+  Parameters p = load_parameters(req);
+  use_recorded_series(p, std::make_shared<const RrSeries>(
+                             rr_series_from_intervals({0.8, 0.9, 0.7, 0.85}, "rr", "rr")));
+  const Parameters q =
+      afsim::with_overrides(p, {ConfigOverride("simulation.seed", std::int64_t{7}, "seed")});
+  EXPECT_EQ(q.rhythm.recorded, p.rhythm.recorded);
+  EXPECT_EQ(q.rhythm.rr_file, "rr");  // not resolved against the working directory
+  EXPECT_EQ(q.simulation.beats, 4);
+  EXPECT_EQ(q.simulation.seed, 7u);
+  EXPECT_THROW(
+      afsim::with_overrides(p, {ConfigOverride("simulation.beats", std::int64_t{5}, "beats")}),
+      ConfigError);
 }
 
 }  // namespace

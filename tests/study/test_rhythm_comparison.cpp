@@ -142,5 +142,19 @@ TEST(RhythmComparison, HeartRateOutsideTheAfLawIsRefusedBeforeAnythingRuns) {
   }
 }
 
+TEST(RateStudy, AHeartRateOutsideTheSchemaRangeGetsTheLoadersMessage) {
+  // The study sets each rate through the loader: the range is the schema's (not the CLI's).
+  StudyRequest s;
+  s.base = preset("anselmino2015-af", {"rhythm.af_law = \"exponential_share\""});
+  s.hr_bpm = {70, 260};
+  try {
+    run_rate_study(s);
+    FAIL() << "no ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_STREQ(e.what(),
+                 "--hr 260: key 'rhythm.hr_bpm' = 260 is out of range: must be [20, 250] bpm");
+  }
+}
+
 }  // namespace
 }  // namespace afsim

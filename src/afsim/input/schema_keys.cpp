@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 #include <vector>
 
 #include "afsim/input/config_loader.hpp"
@@ -35,16 +36,25 @@ struct KeyCollector : SchemaVisitor {
 
 struct RangeFinder : SchemaVisitor {
   std::string key;
-  Range range;
-  void number(std::string_view s, std::string_view n, const double&, std::string_view,
+  KeyRange found;
+  bool is_number = false;
+  void number(std::string_view s, std::string_view n, const double&, std::string_view unit,
               const Range& r) {
-    if (config::dotted(s, n) == key) range = r;
+    if (config::dotted(s, n) == key) found = {r, std::string(unit)}, is_number = true;
   }
-  void integer(std::string_view s, std::string_view n, const std::int64_t&, std::string_view,
+  void integer(std::string_view s, std::string_view n, const std::int64_t&, std::string_view unit,
                const Range& r) {
-    if (config::dotted(s, n) == key) range = r;
+    if (config::dotted(s, n) == key) found = {r, std::string(unit)}, is_number = true;
   }
 };
+
+RangeFinder find_range(std::string_view key) {
+  RangeFinder finder;
+  finder.key = std::string(key);
+  const Parameters p;
+  visit_parameters(p, finder);
+  return finder;
+}
 
 struct StringKeyFinder : SchemaVisitor {
   std::string key;
@@ -82,15 +92,17 @@ std::string describe_range(const Range& r, std::string_view unit) {
   return os.str();
 }
 
+KeyRange parameter_range(std::string_view key) {
+  const RangeFinder finder = find_range(key);
+  if (!finder.is_number)
+    throw std::invalid_argument("parameter_range: '" + std::string(key) +
+                                "' is not a number key of the schema");
+  return finder.found;
+}
+
 namespace config {
 
-Range schema_range(const std::string& key) {
-  RangeFinder finder;
-  finder.key = key;
-  const Parameters p;
-  visit_parameters(p, finder);
-  return finder.range;
-}
+Range schema_range(const std::string& key) { return find_range(key).found.range; }
 
 bool is_string_key(const std::string& key) {
   StringKeyFinder finder;
