@@ -69,8 +69,8 @@ ComparisonResult run_rhythm_comparison(const ComparisonRequest& req,
   const std::vector<double> hrs = recorded ? std::vector<double>{af.rhythm.hr_bpm} : req.hr_bpm;
   std::vector<StudyRun> runs;
   if (recorded) {
-    validate_parameters(af);
-    runs.push_back({af, heart_rate_stream_id(af.rhythm.hr_bpm),
+    // Through the loader's checks as every other run (the series plays on).
+    runs.push_back({with_overrides(af, {}), heart_rate_stream_id(af.rhythm.hr_bpm),
                     sub("af").empty() ? sub("af") : sub("af") / heart_rate_dir_name(hrs[0]),
                     "AF (" + af.rhythm.rr_file + ")"});
   } else {
