@@ -58,9 +58,10 @@ struct StudyRun {
   std::string label;
 };
 
-/// Runs of a rate study: `base` at each heart rate, validated (ConfigError "<prefix>--hr 70:
-/// ..."), stream heart_rate_stream_id(hr), directory out/hr_<hr> (none if out is empty).
-/// A recorded rhythm is a ConfigError.
+/// Runs of a rate study: `base` at each heart rate, set through the loader (with_overrides:
+/// the schema's range, the relations; ConfigError "<prefix>--hr 70: ..."), stream
+/// heart_rate_stream_id(hr), directory out/hr_<hr> (none if out is empty). A recorded rhythm is a
+/// ConfigError.
 std::vector<StudyRun> rate_study_runs(const Parameters& base, const std::vector<double>& hr_bpm,
                                       const std::filesystem::path& out,
                                       const std::string& label_prefix);
