@@ -3,12 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "afsim/figures/rr_histogram.hpp"
+#include "afsim/input/rr_file.hpp"
 #include "afsim/rhythm/af_rr_law.hpp"
 #include "afsim/rhythm/emg_distribution.hpp"
 
@@ -113,8 +115,33 @@ TEST(RrDensity, NsrIsGaussianAndFixedOrRecordedHaveNone) {
   r.kind = RhythmKind::fixed;
   EXPECT_FALSE(rr_density(r, 60).pdf);
   EXPECT_DOUBLE_EQ(rr_density(r, 60).mean_s, 1.0);
+  EXPECT_EQ(rr_density(r, 60).title, "fixed RR");
   r.kind = RhythmKind::recorded;
-  EXPECT_FALSE(rr_density(r, 60).pdf);
+  // A recorded rhythm is its series: without one it has no generator, with one no density.
+  EXPECT_THROW(rr_density(r, 60), std::invalid_argument);
+  r.recorded = std::make_shared<const RrSeries>(
+      rr_series_from_intervals({0.9, 1.1}, "two", "two intervals"));
+  const RrDensity rec = rr_density(r, 60);
+  EXPECT_FALSE(rec.pdf);
+  EXPECT_TRUE(rec.recorded);
+  EXPECT_EQ(rec.title, "recorded RR");
+}
+
+TEST(RrDensity, TheLawsNamesComeFromTheGenerator) {
+  RhythmParameters r;
+  r.kind = RhythmKind::nsr;
+  r.nsr_cv = 0.075;
+  const RrDensity nsr = rr_density(r, 60);
+  EXPECT_EQ(nsr.title, "sinus rhythm");
+  EXPECT_EQ(nsr.name, "Gaussian");
+  EXPECT_EQ(nsr.key, "Gaussian");
+  EXPECT_FALSE(nsr.recorded);
+  r = af_rhythm();
+  const RrDensity af = rr_density(r, 75);
+  EXPECT_EQ(af.title, "AF");
+  EXPECT_EQ(af.name, "EMG rate law");
+  EXPECT_EQ(af.key, "EMG");
+  EXPECT_EQ(af.detail, std::string("EMG, rhythm.af_law = ") + to_string(r.af_law));
 }
 
 }  // namespace

@@ -3,12 +3,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 
 #include "afsim/figures/gnuplot_script.hpp"
-#include "afsim/rhythm/af_rr_law.hpp"
-#include "afsim/rhythm/emg_distribution.hpp"
+#include "afsim/rhythm/rr_generator.hpp"
 
 namespace afsim {
 
@@ -56,19 +56,19 @@ std::string rr_histogram_rows(const RrHistogram& h) {
 }
 
 RrDensity rr_density(const RhythmParameters& r, double hr_bpm) {
+  RhythmParameters at = r;
+  at.hr_bpm = hr_bpm;
+  const std::unique_ptr<RrGenerator> g = make_rr_generator(at, 0, 0);
   RrDensity d;
   d.mean_s = 60.0 / hr_bpm;
-  if (r.kind == RhythmKind::af) {
-    const EmgDistribution e = af_rr_distribution(r, d.mean_s);
-    d.sd_s = e.sd_s();
-    d.pdf = [e](double x) { return e.pdf(x); };
-  } else if (r.kind == RhythmKind::nsr && r.nsr_cv > 0) {
-    const double mu = d.mean_s, sigma = r.nsr_cv * d.mean_s;
-    d.sd_s = sigma;
-    d.pdf = [mu, sigma](double x) {
-      const double z = (x - mu) / sigma;
-      return std::exp(-0.5 * z * z) / (sigma * std::sqrt(2.0 * kPi));
-    };
+  d.title = g->title();
+  d.recorded = g->recorded();
+  if (const auto law = g->law()) {
+    d.pdf = law->pdf;
+    d.sd_s = law->sd_s;
+    d.name = law->name;
+    d.key = law->key;
+    d.detail = law->detail;
   }
   return d;
 }

@@ -42,10 +42,17 @@ struct RrDensity {
   std::function<double(double)> pdf;  ///< [1/s]; empty where the rhythm has no analytic law
   double mean_s = 0;                  ///< 60 / hr_bpm
   double sd_s = 0;                    ///< standard deviation of the law (0 without one)
+  std::string name;                   ///< the law's name ("EMG rate law"; "" without one)
+  std::string key;                    ///< its name in a figure's key ("EMG")
+  std::string detail;                 ///< for a data file's comment
+  std::string title;                  ///< the rhythm in words ("AF", "fixed RR")
+  bool recorded = false;              ///< the intervals are a recording played back
 };
 
-/// The analytic RR density of `rhythm` at `hr_bpm` (see above). Throws std::invalid_argument
-/// where the AF RR law does not exist at hr_bpm.
+/// The analytic RR density of `rhythm` at `hr_bpm`, as its generator states it
+/// (rhythm/rr_generator.hpp: RrGenerator::law, title, recorded), so the figures do not switch
+/// on the rhythm's kind. Throws std::invalid_argument where the rhythm cannot exist at hr_bpm
+/// (the AF RR law outside its rates, a recorded rhythm without its series).
 RrDensity rr_density(const RhythmParameters& rhythm, double hr_bpm);
 
 }  // namespace afsim

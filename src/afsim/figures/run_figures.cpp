@@ -15,6 +15,7 @@
 #include "afsim/figures/figure_set.hpp"
 #include "afsim/figures/gnuplot_script.hpp"
 #include "afsim/figures/rr_histogram.hpp"
+#include "afsim/rhythm/rr_generator.hpp"
 
 namespace afsim {
 namespace {
@@ -40,15 +41,14 @@ std::string short_num(double v) {
   return buf;
 }
 
-/// "AF, 75 bpm": the rhythm and its mean heart rate, for the titles.
+/// "AF, 75 bpm": the rhythm (in its generator's words) and its mean heart rate, for the titles.
 std::string rhythm_text(const RhythmParameters& r) {
-  // A rhythm without a phrase here is titled by its name (rhythm.kind).
-  const char* kind = r.kind == RhythmKind::af         ? "AF"
-                     : r.kind == RhythmKind::nsr      ? "sinus rhythm"
-                     : r.kind == RhythmKind::fixed    ? "fixed RR"
-                     : r.kind == RhythmKind::recorded ? "recorded RR"
-                                                      : to_string(r.kind);
-  return std::string(kind) + ", " + short_num(r.hr_bpm) + " bpm";
+  std::string title = to_string(r.kind);  // a rhythm whose generator cannot be made here
+  try {
+    title = make_rr_generator(r, 0, 0)->title();
+  } catch (const std::exception&) {
+  }
+  return title + ", " + short_num(r.hr_bpm) + " bpm";
 }
 
 struct Beats {
@@ -242,11 +242,10 @@ FigureJob make_rr_histogram(const Parameters& p, const Beats& beats) {
      << rr_histogram_rows(h);
   job.data_files.emplace_back(hist_file, hs.str());
   std::vector<std::string> files = {hist_file};
-  const std::string law = p.rhythm.kind == RhythmKind::af ? "EMG" : "Gaussian";
+  const std::string law = density.key;
   if (analytic) {
     std::ostringstream ps;
-    ps << "# rr_histogram: analytic RR probability density (" << law;
-    if (p.rhythm.kind == RhythmKind::af) ps << ", rhythm.af_law = " << to_string(p.rhythm.af_law);
+    ps << "# rr_histogram: analytic RR probability density (" << density.detail;
     ps << ") at " << num(p.rhythm.hr_bpm) << " bpm, mean " << num(density.mean_s) << " s, SD "
        << num(density.sd_s) << " s\n# rr[s] pdf[1/s]\n";
     const int steps = 1000;
@@ -273,8 +272,8 @@ FigureJob make_rr_histogram(const Parameters& p, const Beats& beats) {
   const std::string c = gp_string(kRrColour);
   plot << "plot \\\n"
        << "  " << gp_string(hist_file) << " using 1:4 with fillsteps lc rgb " << c << " title "
-       << gp_string(std::string(p.rhythm.kind == RhythmKind::recorded ? "recorded" : "simulated") +
-                    " RR, " + num(h.bin_s * 1000) + " ms bins")
+       << gp_string(std::string(density.recorded ? "recorded" : "simulated") + " RR, " +
+                    num(h.bin_s * 1000) + " ms bins")
        << ", \\\n"
        << "  " << gp_string(hist_file) << " using 1:4 with steps lc rgb " << c << " lw 0.6 notitle";
   if (analytic)

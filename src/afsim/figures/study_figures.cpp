@@ -59,6 +59,7 @@ FigureJob make_fig1(const fs::path& study, const StudyFigureInputs& in) {
 
   std::vector<RrHistogram> hists;
   std::vector<std::function<double(double)>> pdfs;
+  std::vector<RrDensity> densities;  // one per rate: the law's names come from its generator
   double lo = std::numeric_limits<double>::infinity(), hi = 0;
   for (double hr : hrs) {
     const std::string label = heart_rate_dir_name(hr) + "/beats.csv";
@@ -72,6 +73,7 @@ FigureJob make_fig1(const fs::path& study, const StudyFigureInputs& in) {
       throw std::runtime_error("RR density at " + hr_text(hr) + " bpm: " + e.what());
     }
     pdfs.push_back(density.pdf);
+    densities.push_back(density);
     const double mean = density.mean_s, sd = density.sd_s;
     lo = std::min({lo, hists.back().min_s, mean - 4 * sd});
     hi = std::max({hi, hists.back().max_s, mean + 6 * sd});
@@ -95,11 +97,8 @@ FigureJob make_fig1(const fs::path& study, const StudyFigureInputs& in) {
 
   // Analytic density on a common grid.
   std::ostringstream p;
-  const RhythmKind kind = in.base.rhythm.kind;
-  const std::string law = kind == RhythmKind::af      ? "EMG rate law"
-                          : kind == RhythmKind::nsr   ? "Gaussian"
-                          : kind == RhythmKind::fixed ? "none: fixed RR"
-                                                      : std::string("none: ") + to_string(kind);
+  const std::string law =
+      densities.front().pdf ? densities.front().name : "none: " + densities.front().title;
   p << "# Fig 1: analytic RR probability density (" << law << ") at each heart rate\n# rr[s]";
   for (double hr : hrs) p << " pdf_" << hr_text(hr) << "bpm[1/s]";
   p << '\n';
@@ -113,7 +112,7 @@ FigureJob make_fig1(const fs::path& study, const StudyFigureInputs& in) {
   job.data_files = {{hist_file, h.str()}, {pdf_file, p.str()}};
 
   const bool analytic = static_cast<bool>(pdfs.front());
-  const std::string law_title = kind == RhythmKind::af ? "EMG" : "Gaussian";
+  const std::string law_title = densities.front().key;
   std::ostringstream set;
   set << kCommonStyle << "set title " << gp_string("RR distributions") << "\n"
       << "set xlabel 'RR [s]'\nset ylabel 'probability density [1/s]'\n"

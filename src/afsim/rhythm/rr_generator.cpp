@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <stdexcept>
 #include <utility>
 
@@ -27,8 +28,11 @@ void require(bool condition, const char* message) {
 }  // namespace
 
 EmgRrGenerator::EmgRrGenerator(const EmgDistribution& distribution, RandomStream stream,
-                               double rr_min_s)
-    : distribution_(distribution), stream_(std::move(stream)), rr_min_s_(rr_min_s) {
+                               double rr_min_s, std::string law_detail)
+    : distribution_(distribution),
+      stream_(std::move(stream)),
+      rr_min_s_(rr_min_s),
+      law_detail_(std::move(law_detail)) {
   require(std::isfinite(distribution.gamma_per_s) && distribution.gamma_per_s > 0.0,
           "EmgRrGenerator: gamma must be positive and finite");
   require(std::isfinite(distribution.sigma_gauss_s) && distribution.sigma_gauss_s >= 0.0,
@@ -46,6 +50,11 @@ double EmgRrGenerator::next_rr_s() {
     ++redraws_;
   }
   throw_too_many_redraws("EmgRrGenerator", rr_min_s_);
+}
+
+std::optional<RrLaw> EmgRrGenerator::law() const {
+  const EmgDistribution e = distribution_;
+  return RrLaw{"EMG rate law", "EMG", law_detail_, e.sd_s(), [e](double x) { return e.pdf(x); }};
 }
 
 std::string EmgRrGenerator::description() const {
@@ -79,6 +88,15 @@ double GaussianRrGenerator::next_rr_s() {
     ++redraws_;
   }
   throw_too_many_redraws("GaussianRrGenerator", rr_min_s_);
+}
+
+std::optional<RrLaw> GaussianRrGenerator::law() const {
+  if (!(sd_s_ > 0)) return std::nullopt;
+  const double mu = mean_s_, sigma = sd_s_;
+  return RrLaw{"Gaussian", "Gaussian", "Gaussian", sigma, [mu, sigma](double x) {
+                 const double z = (x - mu) / sigma;
+                 return std::exp(-0.5 * z * z) / (sigma * std::sqrt(2.0 * std::numbers::pi));
+               }};
 }
 
 std::string GaussianRrGenerator::description() const {
@@ -145,8 +163,9 @@ std::unique_ptr<RrGenerator> make_rr_generator(const RhythmParameters& rhythm, s
   const double mean_rr_s = kSecondsPerMinute / rhythm.hr_bpm;
   switch (rhythm.kind) {
     case RhythmKind::af:
-      return std::make_unique<EmgRrGenerator>(af_rr_distribution(rhythm, mean_rr_s),
-                                              RandomStream(seed, stream_id), rhythm.rr_min_s);
+      return std::make_unique<EmgRrGenerator>(
+          af_rr_distribution(rhythm, mean_rr_s), RandomStream(seed, stream_id), rhythm.rr_min_s,
+          std::string("EMG, rhythm.af_law = ") + to_string(rhythm.af_law));
     case RhythmKind::nsr:
       require(std::isfinite(rhythm.nsr_cv) && rhythm.nsr_cv >= 0.0,
               "make_rr_generator: nsr_cv must be non-negative and finite");

@@ -11,7 +11,9 @@
 // Random draws below rr_min_s (refractory floor) are rejected and redrawn; the number of
 // rejections is counted. Draws are independent across beats (no autocorrelation).
 #include <cstdint>
+#include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "afsim/model/parameters.hpp"
@@ -21,9 +23,26 @@
 
 namespace afsim {
 
+/// The law of the intervals a generator draws, for the figures that draw it beside the
+/// intervals (Fig 1 of a study, a run's RR histogram).
+struct RrLaw {
+  std::string name;    ///< "EMG rate law", "Gaussian"
+  std::string key;     ///< the curve's name in a figure's key: "EMG", "Gaussian"
+  std::string detail;  ///< for a data file's comment: "EMG, rhythm.af_law = scarsoglio2014"
+  double sd_s = 0;     ///< the law's standard deviation [s]
+  std::function<double(double)> pdf;  ///< the density [1/s] of an RR [s]
+};
+
 class RrGenerator {
  public:
   virtual ~RrGenerator() = default;
+  /// The rhythm in words, for titles: "AF", "sinus rhythm", "fixed RR", "recorded RR".
+  virtual std::string title() const = 0;
+  /// Whether the intervals are a recording played back (figures say "recorded", not
+  /// "simulated").
+  virtual bool recorded() const { return false; }
+  /// The law of its intervals; none for a rhythm that draws from no density (fixed, recorded).
+  virtual std::optional<RrLaw> law() const { return std::nullopt; }
   /// Next RR interval [s].
   virtual double next_rr_s() = 0;
   /// Mean RR of the underlying (untruncated) distribution [s].
@@ -41,10 +60,14 @@ inline constexpr std::int64_t kMaxConsecutiveRrRedraws = 1'000'000;
 class EmgRrGenerator final : public RrGenerator {
  public:
   /// Throws std::invalid_argument if gamma <= 0, sigma_G < 0, or a value is not finite.
-  EmgRrGenerator(const EmgDistribution& distribution, RandomStream stream, double rr_min_s);
+  /// `law_detail` names the law in law().detail (make_rr_generator: the AF law of the rhythm).
+  EmgRrGenerator(const EmgDistribution& distribution, RandomStream stream, double rr_min_s,
+                 std::string law_detail = "EMG");
   double next_rr_s() override;
   double mean_rr_s() const override { return distribution_.mean_s; }
   std::string description() const override;
+  std::string title() const override { return "AF"; }
+  std::optional<RrLaw> law() const override;
 
   const EmgDistribution& distribution() const { return distribution_; }
   double rr_min_s() const { return rr_min_s_; }
@@ -55,6 +78,7 @@ class EmgRrGenerator final : public RrGenerator {
   EmgDistribution distribution_;
   RandomStream stream_;
   double rr_min_s_;
+  std::string law_detail_;
   std::int64_t redraws_ = 0;
 };
 
@@ -66,6 +90,9 @@ class GaussianRrGenerator final : public RrGenerator {
   double next_rr_s() override;
   double mean_rr_s() const override { return mean_s_; }
   std::string description() const override;
+  std::string title() const override { return "sinus rhythm"; }
+  /// The Gaussian (untruncated at rr_min_s); none with sd_s = 0.
+  std::optional<RrLaw> law() const override;
 
   double sd_s() const { return sd_s_; }
   double rr_min_s() const { return rr_min_s_; }
@@ -86,6 +113,7 @@ class FixedRrGenerator final : public RrGenerator {
   double next_rr_s() override { return rr_s_; }
   double mean_rr_s() const override { return rr_s_; }
   std::string description() const override;
+  std::string title() const override { return "fixed RR"; }
 
  private:
   double rr_s_;
@@ -102,6 +130,8 @@ class RecordedRrGenerator final : public RrGenerator {
   double mean_rr_s() const override { return series_->statistics.mean_s; }
   double transient_rr_s() const override { return mean_rr_s(); }
   std::string description() const override;
+  std::string title() const override { return "recorded RR"; }
+  bool recorded() const override { return true; }
 
   /// Intervals returned so far (at most the series' count).
   std::size_t played() const { return next_; }
