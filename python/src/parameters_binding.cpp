@@ -3,7 +3,7 @@
 // functions afsim.presets, afsim.params, the index catalogue and the paper's Table 1.
 //
 // A recorded series as data (rr_s) is played back as the config loader plays back
-// rhythm.rr_file (input/config_loader.cpp, load_recorded_rhythm): the same plausibility bounds
+// rhythm.rr_file (input/recorded_rhythm.cpp, load_recorded_rhythm): the same plausibility bounds
 // per interval (input/rr_file.hpp, 0.2-3 s), rhythm.hr_bpm = 60 / mean RR inside the schema's
 // range, simulation.beats = the number of intervals. Its provenance (summary "recorded_rr"):
 // source "<rr array>", the SHA-256 and size of the intervals as float64 bytes.

@@ -1035,5 +1035,19 @@ TEST(WithOverrides, ARecordedSeriesThatIsNoFilePlaysOn) {
       ConfigError);
 }
 
+TEST(SetOverrides, ALineWithAControlCharacterIsNamedWhole) {
+  // A NUL would end what() inside the line: the message names it as \x00 and says why.
+  ConfigRequest req;
+  req.overrides = {std::string("[\0a.b = 1", 9)};
+  try {
+    load_parameters(req);
+    FAIL() << "no ConfigError";
+  } catch (const ConfigError& e) {
+    const std::string m = e.what();
+    EXPECT_EQ(m.rfind("--set '[\\x00a.b = 1'", 0), 0u) << m;
+    EXPECT_NE(m.find("TOML syntax error"), std::string::npos) << m;
+  }
+}
+
 }  // namespace
 }  // namespace afsim
