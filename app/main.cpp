@@ -29,6 +29,9 @@ std::string plain_message(const CLI::ParseError& e) {
 int main(int argc, char** argv) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
+  // Past the file-size limit (ulimit -f) write(2) then fails with EFBIG, which afsim reports
+  // as the file it could not write (exit 2) and cleans up after, instead of being killed.
+  std::signal(SIGXFSZ, SIG_IGN);
 
   CLI::App app{
       "afsim: lumped-parameter simulator of the human circulation in atrial fibrillation and "

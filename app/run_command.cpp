@@ -96,9 +96,14 @@ struct RunCommand {
       display.finish();
       std::set<std::string> written = {"beats.csv", "summary.json"};
       if (trace) written.insert("trace.csv");
-      remove_stale_outputs(dir, OutputCommand::run, force, written);
       AtomicFile summary(dir / "summary.json");
       summary.stream() << summary_to_json(s, p).dump(2) << '\n';
+      // Every file written out (a full disk fails here) before an earlier output is removed or
+      // replaced (AtomicFile::prepare).
+      beats.prepare();
+      if (trace) trace->prepare();
+      summary.prepare();
+      remove_stale_outputs(dir, OutputCommand::run, force, written);
       beats.commit();
       if (trace) trace->commit();
       summary.commit();

@@ -832,13 +832,10 @@ RunResult interrupt_long_run(const fs::path& out, const fs::path& root, int sig)
                                 root, sig);
 }
 
-/// Whether `dir` holds the temporary of beats.csv (AtomicFile's ".beats.csv.tmp-*"): the run is
-/// past its output-directory lock and simulating.
-bool writing_beats(const fs::path& dir) {
-  std::error_code ec;
-  for (const auto& e : fs::directory_iterator(dir, ec))
-    if (e.path().filename().string().rfind(".beats.csv.tmp", 0) == 0) return true;
-  return false;
+/// Whether `pid` has its beats.csv temporary open in `dir` (has_file_open_in): the run is past
+/// its output-directory lock and simulating.
+bool writing_beats(pid_t pid, const fs::path& dir) {
+  return afsim::testing_support::has_file_open_in(pid, dir);
 }
 
 // One writer per output directory (output/output_directory.hpp, OutputDirectoryLock): a second
@@ -852,9 +849,9 @@ TEST_F(CliBadInput, SecondWriterOfAnOutputDirectoryIsRefused) {
     Process first(
         {"run", "--beats", "1000000", "--transient", "0", "--quiet", "--out", out.string()}, root_);
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
-    while (!writing_beats(out) && std::chrono::steady_clock::now() < deadline)
+    while (!writing_beats(first.pid(), out) && std::chrono::steady_clock::now() < deadline)
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    ASSERT_TRUE(writing_beats(out)) << "the first run did not start writing";
+    ASSERT_TRUE(writing_beats(first.pid(), out)) << "the first run did not start writing";
     const auto before = listing(out);
     for (const std::vector<std::string>& second :
          {std::vector<std::string>{"run", "--beats", "2", "--transient", "0", "--quiet"},

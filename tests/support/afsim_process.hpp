@@ -112,4 +112,17 @@ inline bool catches_signal(pid_t pid, int sig) {
   return false;
 }
 
+/// Whether process `pid` has a file open directly in `dir` (its /proc/PID/fd links): an output
+/// file being written there. AtomicFile's unnamed temporaries (O_TMPFILE) show no name in the
+/// directory, but their link reads "DIR/#INODE (deleted)".
+inline bool has_file_open_in(pid_t pid, const fs::path& dir) {
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator("/proc/" + std::to_string(pid) + "/fd", ec)) {
+    std::error_code link_ec;
+    const fs::path target = fs::read_symlink(e.path(), link_ec);
+    if (!link_ec && target.parent_path() == dir) return true;
+  }
+  return false;
+}
+
 }  // namespace afsim::testing_support

@@ -1,9 +1,16 @@
 #pragma once
-// An output file that appears complete or not at all: it is written to a hidden temporary
-// name in the same directory and renamed over the target by commit(). If commit() never
-// runs (error, exception, interruption) the destructor removes the temporary.
+// An output file that appears complete or not at all. Where the file system supports it
+// (O_TMPFILE: ext4, xfs, btrfs, tmpfs) the data go to an unnamed file in the target's directory
+// that commit() links under a hidden temporary name and renames over the target, so a failure
+// or a kill before commit() leaves no name behind; elsewhere the data go to a hidden
+// ".<name>.tmp-<pid>-<n>" that the destructor removes if commit() never runs. Every I/O failure
+// (no space, file-size limit, a directory made read-only) is an OutputError naming the target
+// and the system's reason: "PATH: cannot write: No space left on device".
 #include <filesystem>
-#include <fstream>
+#include <memory>
+#include <ostream>
+#include <stdexcept>
+#include <streambuf>
 #include <string>
 #include <vector>
 
@@ -14,6 +21,27 @@ class OutputError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// A buffered streambuf over a file descriptor that keeps the errno of its first failed write
+/// (std::ofstream loses it), after which it discards everything.
+class FdStreamBuf final : public std::streambuf {
+ public:
+  explicit FdStreamBuf(int fd);
+  /// Writes out the buffer; false (and error() set) on failure.
+  bool flush_all();
+  int error() const { return error_; }
+
+ protected:
+  int_type overflow(int_type ch) override;
+  int sync() override;
+  std::streamsize xsputn(const char* s, std::streamsize n) override;
+
+ private:
+  bool write_out(const char* p, std::size_t n);
+  int fd_;
+  int error_ = 0;
+  std::vector<char> buf_;
+};
+
 class AtomicFile {
  public:
   explicit AtomicFile(std::filesystem::path target);
@@ -22,15 +50,30 @@ class AtomicFile {
   AtomicFile& operator=(const AtomicFile&) = delete;
 
   std::ostream& stream() { return out_; }
-  /// Flushes, closes and renames onto the target; throws OutputError on any I/O failure.
+  /// Throws OutputError if a write has failed so far (so a long run stops at the first failed
+  /// write instead of simulating on to a file it cannot finish).
+  void check() const;
+  /// Flushes and closes the data under the temporary name, every write done: what is left to
+  /// commit() is the rename. Commands writing several files prepare them all before they commit
+  /// any, so a full disk fails before any earlier output is replaced.
+  void prepare();
+  /// prepare() if not done, then renames onto the target; throws OutputError on any I/O failure
+  /// (the temporary is removed, the target is left as it was).
   void commit();
   const std::filesystem::path& target() const { return target_; }
   const std::filesystem::path& temporary() const { return tmp_; }
 
  private:
+  [[noreturn]] void fail(const char* what, int err) const;
+  void discard() noexcept;
   std::filesystem::path target_;
   std::filesystem::path tmp_;
-  std::ofstream out_;
+  int fd_ = -1;
+  bool unnamed_ = false;  ///< O_TMPFILE: tmp_ exists only once commit() linked it
+  bool linked_ = false;   ///< tmp_ names the file on disk
+  std::unique_ptr<FdStreamBuf> buf_;
+  std::ostream out_{nullptr};
+  bool prepared_ = false;
   bool committed_ = false;
 };
 

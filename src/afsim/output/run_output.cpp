@@ -151,6 +151,7 @@ void BeatsCsvWriter::write(const BeatRecord& r) {
     write_number(os, v);
   }
   os << '\n';
+  file_.check();  // stop at the first failed write, not after the whole run
 }
 
 TraceCsvWriter::TraceCsvWriter(const std::filesystem::path& path, const Parameters& p)
@@ -171,6 +172,7 @@ void TraceCsvWriter::sample(double t_s, const State& y, const AlgebraicQuantitie
        {d.P_la, d.P_lv, d.P_ra, d.P_rv, d.Q_mi, d.Q_ao, d.Q_ti, d.Q_po, d.Q_svn, d.Q_pvn})
     os << ',' << v;
   os << '\n';
+  file_.check();
 }
 
 }  // namespace afsim

@@ -32,6 +32,7 @@ class BeatsCsvWriter {
  public:
   BeatsCsvWriter(const std::filesystem::path& path, const Parameters& p);
   void write(const BeatRecord& r);
+  void prepare() { file_.prepare(); }
   void commit() { file_.commit(); }
 
  private:
@@ -42,6 +43,7 @@ class TraceCsvWriter final : public TraceSink {
  public:
   TraceCsvWriter(const std::filesystem::path& path, const Parameters& p);
   void sample(double t_s, const State& y, const AlgebraicQuantities& d) override;
+  void prepare() { file_.prepare(); }
   void commit() { file_.commit(); }
 
  private:

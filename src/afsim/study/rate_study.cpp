@@ -111,11 +111,20 @@ std::vector<RunSummary> run_study_runs(const std::vector<StudyRun>& runs, int th
       std::rethrow_exception(errors[i]);
     } catch (const Interrupted&) {
       continue;  // stopped because another run failed
+    } catch (const OutputError&) {
+      throw;  // names its file already; an output error, not a failed simulation
     } catch (const SolverError& e) {
       throw SolverError(runs[i].label + ": " + e.what());
     } catch (const std::exception& e) {
       throw std::runtime_error(runs[i].label + ": " + e.what());
     }
+  }
+  // Every file written out before any is renamed into place: a full disk or a file-size limit
+  // fails here with the earlier outputs untouched.
+  for (auto& o : outputs) {
+    if (o.beats) o.beats->prepare();
+    if (o.trace) o.trace->prepare();
+    if (o.summary) o.summary->prepare();
   }
   for (auto& o : outputs) {
     if (o.beats) o.beats->commit();

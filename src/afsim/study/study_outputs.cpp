@@ -84,6 +84,7 @@ void write_study_outputs(const std::filesystem::path& dir, const Parameters& bas
   f_csv.stream() << format_fidelity_csv(f, {prov});
   f_md.stream() << format_fidelity_md(f, {prov});
   summary.stream() << study_summary_json(base, r, threads, f).dump(2) << '\n';
+  for (AtomicFile* a : {&t_csv, &t_md, &f_csv, &f_md, &summary}) a->prepare();
   for (AtomicFile* a : {&t_csv, &t_md, &f_csv, &f_md, &summary}) a->commit();
 }
 
@@ -123,6 +124,7 @@ void write_comparison_outputs(const std::filesystem::path& dir, const Comparison
   c_csv.stream() << format_comparison_csv(r.table, comments);
   c_md.stream() << format_comparison_md(r.table, {prov});
   summary.stream() << comparison_summary_json(r, threads).dump(2) << '\n';
+  for (AtomicFile* a : {&c_csv, &c_md, &summary}) a->prepare();
   for (AtomicFile* a : {&c_csv, &c_md, &summary}) a->commit();
 }
 
