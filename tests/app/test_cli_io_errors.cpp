@@ -332,6 +332,7 @@ TEST_F(CliIoErrors, RunInDirectoryMadeReadOnlyMidwayReportsFile) {
   const bool as_root = ::geteuid() == 0;
   const fs::path out = root_ / "out";
   fs::create_directories(out);
+  ::chmod(root_.c_str(), 0755);  // nobody must reach out/ whatever the umask
   ::chmod(out.c_str(), 0777);
   const auto run_args = with_out(kRunArgs, out);
   if (as_root) {
@@ -345,7 +346,7 @@ TEST_F(CliIoErrors, RunInDirectoryMadeReadOnlyMidwayReportsFile) {
   }
   const auto before = snapshot(out);
   auto args = run_args;
-  args[2] = "2000";  // --beats: long enough to make the directory read-only while it runs
+  args[2] = "500";  // --beats: 0.3 s, ample to make the directory read-only while it runs
   LimitedProcess p(args, root_, limits);
   const auto t0 = std::chrono::steady_clock::now();
   while (!has_file_open_in(p.pid(), out) &&
