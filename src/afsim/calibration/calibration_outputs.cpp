@@ -371,15 +371,18 @@ void write_calibration_outputs(const std::filesystem::path& dir, const Calibrati
                                const MultistartResult& result, const CalibrationRunInfo& info) {
   // Every file's text first, so a failure (of the loader, say) writes nothing.
   const CalibrationTexts t = calibration_texts(file, result, info);
-  write_file_atomically(dir / "fit.csv", t.fit);
-  write_file_atomically(dir / "fit.md", t.markdown);
-  write_file_atomically(dir / "parameters.csv", t.parameters);
-  write_file_atomically(dir / "correlation.csv", t.correlation);
-  write_file_atomically(dir / "starts.csv", t.starts);
-  write_file_atomically(dir / "history.csv", t.history);
-  if (t.samples) write_file_atomically(dir / "samples.csv", *t.samples);
-  write_file_atomically(dir / "summary.json", t.summary);
-  write_file_atomically(dir / "calibrated.toml", t.toml);
+  std::vector<std::pair<std::filesystem::path, std::string>> files = {
+      {dir / "fit.csv", t.fit},
+      {dir / "fit.md", t.markdown},
+      {dir / "parameters.csv", t.parameters},
+      {dir / "correlation.csv", t.correlation},
+      {dir / "starts.csv", t.starts},
+      {dir / "history.csv", t.history}};
+  if (t.samples) files.emplace_back(dir / "samples.csv", *t.samples);
+  files.emplace_back(dir / "summary.json", t.summary);
+  files.emplace_back(dir / "calibrated.toml", t.toml);
+  // All written out before any replaces an earlier one (a full disk changes nothing).
+  write_files_atomically(files);
 }
 
 }  // namespace afsim

@@ -154,6 +154,17 @@ void write_file_atomically(const std::filesystem::path& target, const std::strin
   f.commit();
 }
 
+void write_files_atomically(
+    const std::vector<std::pair<std::filesystem::path, std::string>>& files) {
+  std::vector<std::unique_ptr<AtomicFile>> open;
+  for (const auto& [target, content] : files) {
+    open.push_back(std::make_unique<AtomicFile>(target));
+    open.back()->stream() << content;
+    open.back()->prepare();
+  }
+  for (auto& f : open) f->commit();
+}
+
 std::vector<std::filesystem::path> prepare_output_directory(const std::filesystem::path& dir) {
   if (dir.empty()) throw OutputError("output directory: empty path");
   std::error_code ec;

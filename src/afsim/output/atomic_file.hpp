@@ -12,6 +12,7 @@
 #include <stdexcept>
 #include <streambuf>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace afsim {
@@ -79,6 +80,11 @@ class AtomicFile {
 
 /// Writes `content` to `target` atomically.
 void write_file_atomically(const std::filesystem::path& target, const std::string& content);
+
+/// Writes every (target, content) atomically, all written out before any is renamed into place:
+/// a full disk or a file-size limit leaves every earlier target as it was.
+void write_files_atomically(
+    const std::vector<std::pair<std::filesystem::path, std::string>>& files);
 
 /// Creates `dir` (and parents) and checks it is writable; throws OutputError naming it.
 /// Returns the directories this call created, deepest first (empty if `dir` existed).

@@ -177,8 +177,8 @@ std::string write_sensitivity_outputs(const std::filesystem::path& out, const Se
                                       const std::vector<std::string>& figure_outputs,
                                       const SensitivityDrops& drops) {
   check_sensitivity_figure_outputs(figure_outputs);
-  write_file_atomically(out / "sobol.csv", sensitivity_csv(spec, rows));
-  write_file_atomically(out / "sobol.md", sensitivity_markdown(spec, rows, drops));
+  write_files_atomically({{out / "sobol.csv", sensitivity_csv(spec, rows)},
+                          {out / "sobol.md", sensitivity_markdown(spec, rows, drops)}});
   if (figure_outputs.empty()) return {};
   SobolFigureInputs fig;
   for (const auto& r : spec.ranges) fig.keys.push_back(r.key);
