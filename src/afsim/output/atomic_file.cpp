@@ -76,8 +76,10 @@ AtomicFile::AtomicFile(std::filesystem::path target) : target_(std::move(target)
   tmp_ = target_.parent_path() /
          ("." + target_.filename().string() + ".tmp-" + std::to_string(::getpid()) + "-" +
           std::to_string(counter.fetch_add(1)));
-  // An unnamed file first: nothing of it shows in the directory until commit().
-  fd_ = ::open(dir.c_str(), O_TMPFILE | O_WRONLY | O_CLOEXEC, 0666);
+  // An unnamed file first: nothing of it shows in the directory until commit(), which names it
+  // through /proc (without /proc, in a bare chroot, the named temporary instead).
+  static const bool proc_fd = ::access("/proc/self/fd", X_OK) == 0;
+  fd_ = proc_fd ? ::open(dir.c_str(), O_TMPFILE | O_WRONLY | O_CLOEXEC, 0666) : -1;
   unnamed_ = fd_ >= 0;
   if (!unnamed_) {
     fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
