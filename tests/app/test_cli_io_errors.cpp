@@ -33,6 +33,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
+using afsim::testing_support::collect_child;
 using afsim::testing_support::has_file_open_in;
 using afsim::testing_support::read_text;
 using afsim::testing_support::run_afsim;
@@ -86,22 +87,7 @@ class LimitedProcess {
   }
   pid_t pid() const { return pid_; }
 
-  RunResult wait() {
-    RunResult r;
-    if (pid_ <= 0) return r;
-    int status = 0;
-    while (::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
-    }
-    pid_ = -1;
-    if (WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
-    if (WIFSIGNALED(status)) r.signal = WTERMSIG(status);
-    r.out = read_text(out_path_);
-    r.err = read_text(err_path_);
-    std::error_code ec;
-    fs::remove(out_path_, ec);
-    fs::remove(err_path_, ec);
-    return r;
-  }
+  RunResult wait() { return collect_child(pid_, out_path_, err_path_); }
 
  private:
   fs::path out_path_, err_path_;

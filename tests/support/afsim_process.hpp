@@ -42,6 +42,25 @@ inline void write_text(const fs::path& p, const std::string& text) {
 }
 
 /// A started afsim process whose stdout and stderr go to files in `capture_dir`.
+/// Waits for the child `pid` (then -1) and returns its exit code or signal and what it wrote to
+/// the files that captured its stdout and stderr, which are removed.
+inline RunResult collect_child(pid_t& pid, const fs::path& out_path, const fs::path& err_path) {
+  RunResult r;
+  if (pid <= 0) return r;
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  pid = -1;
+  if (WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) r.signal = WTERMSIG(status);
+  r.out = read_text(out_path);
+  r.err = read_text(err_path);
+  std::error_code ec;
+  fs::remove(out_path, ec);
+  fs::remove(err_path, ec);
+  return r;
+}
+
 class Process {
  public:
   Process(const std::vector<std::string>& args, const fs::path& capture_dir)
@@ -73,22 +92,7 @@ class Process {
 
   pid_t pid() const { return pid_; }
 
-  RunResult wait() {
-    RunResult r;
-    if (pid_ <= 0) return r;
-    int status = 0;
-    while (::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
-    }
-    pid_ = -1;
-    if (WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
-    if (WIFSIGNALED(status)) r.signal = WTERMSIG(status);
-    r.out = read_text(out_path_);
-    r.err = read_text(err_path_);
-    std::error_code ec;
-    fs::remove(out_path_, ec);
-    fs::remove(err_path_, ec);
-    return r;
-  }
+  RunResult wait() { return collect_child(pid_, out_path_, err_path_); }
 
  private:
   fs::path out_path_, err_path_;
