@@ -12,10 +12,6 @@
 
 namespace afsim {
 
-namespace {
-constexpr double kPi = 3.14159265358979323846;
-}  // namespace
-
 RrHistogram rr_histogram(const std::vector<double>& rr, const std::string& label, double bin_s) {
   using gnuplot::num;
   if (rr.empty()) throw std::runtime_error(label + ": no RR intervals");
