@@ -341,9 +341,14 @@ TEST_F(CliIoErrors, RunInDirectoryMadeReadOnlyMidwayReportsFile) {
   ASSERT_EQ(::chmod(out.c_str(), 0555), 0);
   const RunResult r = p.wait();
   ::chmod(out.c_str(), 0755);
-  // beats.csv, open since the start, is written out whole; summary.json, created after the
-  // simulation, is the first file the directory refuses.
-  expect_write_error(r, out / "summary.json", std::strerror(EACCES));
+  // The first file the directory refuses: summary.json, created after the simulation, when the
+  // change came while beats.csv (open since the start, unnamed) was being written; beats.csv
+  // itself when it came before its file was opened (the wait above may see the directory's
+  // writability probe open instead, as it did under the sanitizers). Either way one line, no
+  // temporary, no probe left, the earlier outputs as they were.
+  const std::string refused =
+      r.err.find("/beats.csv:") != std::string::npos ? "beats.csv" : "summary.json";
+  expect_write_error(r, out / refused, std::strerror(EACCES));
   EXPECT_EQ(temporaries(out), std::vector<std::string>{});
   EXPECT_EQ(snapshot(out), before) << "now " << names(snapshot(out));
 }

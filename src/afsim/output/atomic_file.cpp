@@ -183,16 +183,22 @@ std::vector<std::filesystem::path> prepare_output_directory(const std::filesyste
       throw OutputError(dir.string() + ": cannot create output directory: " + ec.message());
     }
   }
-  // Probe with a real file: access(2) says yes to root even where writes fail.
+  // Probe with a real file: access(2) says yes to root even where writes fail. An unnamed one
+  // (O_TMPFILE) where the file system has them, so that nothing is left behind even if the
+  // directory turns read-only right after; else a named one, removed at once.
+  int fd = ::open(dir.c_str(), O_TMPFILE | O_WRONLY | O_CLOEXEC, 0600);
+  const bool unnamed_unsupported =
+      fd < 0 && (errno == EOPNOTSUPP || errno == EISDIR || errno == EINVAL);
   const auto probe = dir / (".afsim-probe-" + std::to_string(::getpid()));
-  const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0600);
+  if (unnamed_unsupported)
+    fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0600);
   if (fd < 0) {
     const int err = errno;
     remove_empty_directories(created);
     throw OutputError(dir.string() + ": output directory is not writable: " + reason(err));
   }
   ::close(fd);
-  std::filesystem::remove(probe, ec);
+  if (unnamed_unsupported) std::filesystem::remove(probe, ec);
   return created;
 }
 
