@@ -33,7 +33,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-using afsim::testing_support::collect_child;
 using afsim::testing_support::has_file_open_in;
 using afsim::testing_support::read_text;
 using afsim::testing_support::run_afsim;
@@ -47,16 +46,13 @@ struct Limits {
 
 /// afsim started by fork + exec with `limits` applied in the child, stdout and stderr captured
 /// in files under `capture_dir` (opened before any uid change).
-class LimitedProcess {
+class LimitedProcess : public afsim::testing_support::ChildProcess {
  public:
   LimitedProcess(const std::vector<std::string>& args, const fs::path& capture_dir,
                  const Limits& limits)
-      : out_path_(capture_dir / ".afsim-stdout"), err_path_(capture_dir / ".afsim-stderr") {
-    std::vector<std::string> argv_s{AFSIM_BINARY};
-    argv_s.insert(argv_s.end(), args.begin(), args.end());
-    std::vector<char*> argv;
-    for (auto& s : argv_s) argv.push_back(s.data());
-    argv.push_back(nullptr);
+      : ChildProcess(capture_dir) {
+    std::vector<std::string> argv_s = command_line(args);
+    std::vector<char*> argv = argv_of(argv_s);
     const int out = ::open(out_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
     const int err = ::open(err_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
     pid_ = ::fork();
@@ -77,21 +73,6 @@ class LimitedProcess {
     ::close(err);
     if (pid_ < 0) ADD_FAILURE() << "fork failed: " << std::strerror(errno);
   }
-  LimitedProcess(const LimitedProcess&) = delete;
-  LimitedProcess& operator=(const LimitedProcess&) = delete;
-  ~LimitedProcess() {
-    if (pid_ > 0) {
-      ::kill(pid_, SIGKILL);
-      wait();
-    }
-  }
-  pid_t pid() const { return pid_; }
-
-  RunResult wait() { return collect_child(pid_, out_path_, err_path_); }
-
- private:
-  fs::path out_path_, err_path_;
-  pid_t pid_ = -1;
 };
 
 RunResult run_limited(const std::vector<std::string>& args, const fs::path& capture_dir,

@@ -41,7 +41,6 @@ inline void write_text(const fs::path& p, const std::string& text) {
   ASSERT_TRUE(out.good()) << "cannot write " << p;
 }
 
-/// A started afsim process whose stdout and stderr go to files in `capture_dir`.
 /// Waits for the child `pid` (then -1) and returns its exit code or signal and what it wrote to
 /// the files that captured its stdout and stderr, which are removed.
 inline RunResult collect_child(pid_t& pid, const fs::path& out_path, const fs::path& err_path) {
@@ -61,15 +60,50 @@ inline RunResult collect_child(pid_t& pid, const fs::path& out_path, const fs::p
   return r;
 }
 
-class Process {
+/// A started afsim child whose stdout and stderr go to files in `capture_dir`, killed if still
+/// running when destroyed. Subclasses say how it starts (Process: posix_spawn).
+class ChildProcess {
  public:
-  Process(const std::vector<std::string>& args, const fs::path& capture_dir)
-      : out_path_(capture_dir / ".afsim-stdout"), err_path_(capture_dir / ".afsim-stderr") {
+  ChildProcess(const ChildProcess&) = delete;
+  ChildProcess& operator=(const ChildProcess&) = delete;
+  ~ChildProcess() {
+    if (pid_ > 0) {
+      ::kill(pid_, SIGKILL);
+      wait();
+    }
+  }
+
+  pid_t pid() const { return pid_; }
+
+  RunResult wait() { return collect_child(pid_, out_path_, err_path_); }
+
+ protected:
+  explicit ChildProcess(const fs::path& capture_dir)
+      : out_path_(capture_dir / ".afsim-stdout"), err_path_(capture_dir / ".afsim-stderr") {}
+
+  /// AFSIM_BINARY and `args` as the strings behind an argv (argv_of points into them).
+  static std::vector<std::string> command_line(const std::vector<std::string>& args) {
     std::vector<std::string> argv_s{AFSIM_BINARY};
     argv_s.insert(argv_s.end(), args.begin(), args.end());
+    return argv_s;
+  }
+  static std::vector<char*> argv_of(std::vector<std::string>& argv_s) {
     std::vector<char*> argv;
     for (auto& s : argv_s) argv.push_back(s.data());
     argv.push_back(nullptr);
+    return argv;
+  }
+
+  fs::path out_path_, err_path_;
+  pid_t pid_ = -1;
+};
+
+class Process : public ChildProcess {
+ public:
+  Process(const std::vector<std::string>& args, const fs::path& capture_dir)
+      : ChildProcess(capture_dir) {
+    std::vector<std::string> argv_s = command_line(args);
+    std::vector<char*> argv = argv_of(argv_s);
     posix_spawn_file_actions_t fa;
     posix_spawn_file_actions_init(&fa);
     posix_spawn_file_actions_addopen(&fa, 1, out_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
@@ -81,22 +115,6 @@ class Process {
       ADD_FAILURE() << "posix_spawn(" << AFSIM_BINARY << ") failed: " << rc;
     }
   }
-  Process(const Process&) = delete;
-  Process& operator=(const Process&) = delete;
-  ~Process() {
-    if (pid_ > 0) {
-      ::kill(pid_, SIGKILL);
-      wait();
-    }
-  }
-
-  pid_t pid() const { return pid_; }
-
-  RunResult wait() { return collect_child(pid_, out_path_, err_path_); }
-
- private:
-  fs::path out_path_, err_path_;
-  pid_t pid_ = -1;
 };
 
 inline RunResult run_afsim(const std::vector<std::string>& args, const fs::path& capture_dir) {
