@@ -37,6 +37,9 @@ from . import _afsim
 from ._afsim import ConfigError, SimulationError
 
 __version__ = _afsim.__version__
+#: The git commit the module was built from ("622942c", "-dirty" with local changes; "" from a
+#: source archive), as `afsim --version` and every output's provenance name it.
+__commit__ = _afsim.__commit__
 
 __all__ = [
     "ConfigError",

@@ -169,3 +169,15 @@ def test_a_method_outside_its_validated_tolerance_warns():
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         afsim.run(beats=3, transient=1)  # Rodas4 at its validated 1e-4: no warning
+
+
+def test_version_and_commit_are_the_programs(afsim_cli):
+    """afsim.__version__ and afsim.__commit__ are what `afsim --version` prints (one version,
+    written in CMakeLists.txt's project(); the commit of the build)."""
+    import subprocess
+    printed = subprocess.run([str(afsim_cli), "--version"], capture_output=True, text=True,
+                             check=True).stdout.strip()
+    expected = f"afsim {afsim.__version__}"
+    if afsim.__commit__:
+        expected += f" (commit {afsim.__commit__})"
+    assert printed == expected
