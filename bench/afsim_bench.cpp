@@ -32,6 +32,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "afsim/analysis/index_catalog.hpp"
@@ -39,6 +40,7 @@
 #include "afsim/simulation/run.hpp"
 #include "afsim/solver/one_step_stepper.hpp"
 #include "afsim/version.hpp"
+#include "rejection_causes.hpp"
 #include "rk4_method.hpp"
 #include "run_environment.hpp"
 
@@ -237,6 +239,8 @@ struct MethodResult {
   RunSummary run;  ///< the first timed run (the counters do not depend on the repetition)
   Accuracy acc;
   std::string error;  ///< non-empty: the method failed (what it said)
+  /// Rejected attempts of the first round by cause (rejection_causes.hpp); one-step methods only.
+  std::optional<std::array<std::int64_t, kRejectionCauseCount>> rejections_by_cause;
   /// ms/beat relative to cvodes: the median over the rounds of this method's run divided by
   /// the cvodes run of the same round (RK4, outside the rounds: by the cvodes median).
   double vs_cvodes = NAN;
@@ -334,6 +338,20 @@ void print_row_legend() {
               "reinit", "max_err%", "(index)", "acc", "[ms/beat of each run]");
 }
 
+/// Rejected attempts per simulated beat by cause, one line per one-step method.
+void print_rejection_causes(const std::vector<MethodResult>& methods) {
+  std::printf("  rejected attempts per beat by cause (bench/rejection_causes.hpp):");
+  for (std::string_view name : kRejectionCauseNames) std::printf(" %s", std::string(name).c_str());
+  std::printf("\n");
+  for (const auto& m : methods) {
+    if (!m.ok() || !m.rejections_by_cause) continue;
+    std::printf("    %-8s", m.label.c_str());
+    for (std::int64_t c : *m.rejections_by_cause)
+      std::printf(" %7.2f", static_cast<double>(c) / static_cast<double>(m.simulated));
+    std::printf("\n");
+  }
+}
+
 void run_hr(const Options& o, const std::vector<MethodSetting>& settings, HrResult& r) {
   const Parameters p = load(o, r.hr);
   const std::int64_t simulated = p.simulation.transient_beats + p.simulation.beats;
@@ -364,11 +382,23 @@ void run_hr(const Options& o, const std::vector<MethodSetting>& settings, HrResu
       MethodResult& res = r.methods[k];
       if (!res.ok()) continue;
       try {
-        const RunSummary s = afsim::run_simulation(with_method(p, settings[k]));
+        const Parameters pm = with_method(p, settings[k]);
+        RejectionCauses causes;
+        afsim::RunOptions opt;
+        if (pm.solver.method != SolverMethod::cvodes)
+          opt.stepper_factory = [&pm, &causes](afsim::HeartProblem& problem,
+                                               const afsim::State& y0) {
+            afsim::StepperSettings ss = afsim::stepper_settings(pm);
+            ss.rejection_observer = &causes;
+            causes.watch(&problem);
+            return afsim::make_stepper(pm, ss, problem, y0);
+          };
+        const RunSummary s = afsim::run_simulation(pm, opt);
         res.ms_per_beat.push_back(1e3 * s.wall_seconds / static_cast<double>(simulated));
         if (rep == 0) {
           res.run = s;
           res.acc = accuracy(means_of(s), ref_means, o.accuracy);
+          if (pm.solver.method != SolverMethod::cvodes) res.rejections_by_cause = causes.counts();
         }
       } catch (const std::exception& e) {
         res.error = e.what();
@@ -382,6 +412,7 @@ void run_hr(const Options& o, const std::vector<MethodSetting>& settings, HrResu
               static_cast<double>(r.ref.solver.steps) / static_cast<double>(simulated));
   print_row_legend();
   for (const auto& m : r.methods) print_method_row(m);
+  print_rejection_causes(r.methods);
   std::fflush(stdout);
 
   if (!o.rk4) return;

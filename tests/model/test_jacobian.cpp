@@ -143,5 +143,40 @@ TEST(AnalyticTimeDerivative, MatchesFiniteDifferencesInTimeOverTheCycle) {
   }
 }
 
+TEST(Linearisation, IsTheThreeSeparateEvaluationsBitForBit) {
+  // Circulation::linearisation (a Rosenbrock step's start) shares the activations and the
+  // algebraic quantities of f, J and df/dt: the same numbers as the three calls, exactly, over
+  // the cycle, with leaflets free and held, for AF (passive atria) and NSR (atrial bumps).
+  for (const char* preset : {"anselmino2015-af", "nsr"}) {
+    ConfigRequest req;
+    req.preset = preset;
+    const Parameters p = load_parameters(req);
+    const Circulation c(p);
+    BeatSchedule sched(p, make_rr_generator(p.rhythm, 3, 0));
+    const Beat b = sched.next();
+    State y = c.initial_state();
+    y[state::V_lv] = 120;
+    y[state::theta_ao] = 0.6;
+    y[state::theta_mi] = 0.4;
+    using L = LeafletState;
+    for (const std::array<L, kValveCount>& lf :
+         {std::array<L, kValveCount>{L::free, L::free, L::free, L::free},
+          std::array<L, kValveCount>{L::at_min, L::free, L::at_max, L::at_min}}) {
+      for (int k = 0; k < 100; ++k) {
+        const double t = b.onset_s + b.rr_s * (k + 0.5) / 100.0;
+        State f{}, dfdt{}, f1{}, dfdt1{};
+        std::vector<double> J(kStateCount * kStateCount), J1(J.size());
+        c.derivatives(t, y.data(), f.data(), b.drive, lf);
+        c.jacobian(t, y.data(), J.data(), b.drive, lf);
+        c.time_derivative(t, y.data(), dfdt.data(), b.drive, lf);
+        c.linearisation(t, y.data(), f1.data(), J1.data(), dfdt1.data(), b.drive, lf);
+        EXPECT_EQ(f, f1) << preset << " t = " << t;
+        EXPECT_EQ(J, J1) << preset << " t = " << t;
+        EXPECT_EQ(dfdt, dfdt1) << preset << " t = " << t;
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace afsim

@@ -21,6 +21,7 @@
 #include <array>
 #include <atomic>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <limits>
 #include <new>
@@ -396,6 +397,47 @@ TEST(RosenbrockStepper, StiffVanDerPolMatchesTightReferencesOfItselfAndCvodes) {
   EXPECT_NEAR(ref[1], cv[1], 1e-11);
   EXPECT_NEAR(y[0], ref[0], 1e-5);
   EXPECT_NEAR(y[1], ref[1], 1e-8);
+}
+
+// The rejection observer (rejection_observer.hpp) sees every rejected attempt, with its start,
+// its length and an error norm above 1, and counts the accepted steps since the last reset().
+struct RecordedRejections final : RejectionObserver {
+  std::vector<RejectedAttempt> seen;
+  void rejected(const RejectedAttempt& a) override { seen.push_back(a); }
+};
+
+TEST(RosenbrockStepper, ReportsEveryRejectedAttemptToItsObserver) {
+  VanDerPol sys;
+  RecordedRejections observer;
+  OneStepSettings<2> settings = tolerances<2>(1e-6, 1e-6);
+  settings.rejection_observer = &observer;
+  RosenbrockStepper<2> st(settings);
+  const std::array<double, 2> y0 = {2.0, 0.0};
+  st.reset(0.0, y0.data());
+  const double t_restart = 1000.0, t_end = 2000.0;
+  std::int64_t accepted_at_restart = -1;
+  while (st.t() < t_end) {
+    const std::size_t before = observer.seen.size();
+    const double t_start = st.t();
+    const std::int64_t accepted = st.counters().accepted_steps;
+    ASSERT_EQ(st.step(sys, st.t() < t_restart ? t_restart : t_end), StepStatus::accepted);
+    for (std::size_t k = before; k < observer.seen.size(); ++k) {
+      const RejectedAttempt& a = observer.seen[k];
+      EXPECT_EQ(a.t_s, t_start);  // a rejection is retried from the step's start
+      EXPECT_GT(a.h_s, 0.0);
+      EXPECT_GT(a.error_norm, 1.0);
+      const std::int64_t since = accepted - (accepted_at_restart < 0 ? 0 : accepted_at_restart);
+      EXPECT_EQ(a.accepted_since_reset, since);
+    }
+    if (st.t() == t_restart && accepted_at_restart < 0) {
+      accepted_at_restart = st.counters().accepted_steps;
+      const std::array<double, 2> y = {st.y()[0], st.y()[1]};
+      st.reset(st.t(), y.data());
+    }
+  }
+  // Measured: 15 rejections over [0, 2000] without the restart (the test above).
+  EXPECT_GT(observer.seen.size(), 5u);
+  EXPECT_EQ(static_cast<std::int64_t>(observer.seen.size()), st.counters().rejected_steps);
 }
 
 // (f) y' = A y, A = V diag(-1, -10, -1000) V^-1, V = [[1,1,0],[0,1,1],[1,0,1]],

@@ -57,9 +57,13 @@ Circulation::Activations Circulation::activations(double t_s, const BeatDrive& d
 
 AlgebraicQuantities Circulation::derived(double t_s, const double* y,
                                          const BeatDrive& drive) const {
+  return derived_at(activations(t_s, drive), y);
+}
+
+AlgebraicQuantities Circulation::derived_at(const Activations& a, const double* y) const {
   namespace s = state;
   AlgebraicQuantities d;
-  const auto [ev, ea, lv] = activations(t_s, drive);
+  const auto& [ev, ea, lv] = a;
 
   d.P_la = la_.pressure_mmHg(y[s::V_la], ea);
   d.P_lv = lv.pressure_mmHg(y[s::V_lv], ev);
@@ -92,8 +96,24 @@ AlgebraicQuantities Circulation::derived(double t_s, const double* y,
 void Circulation::derivatives(double t_s, const double* y, double* dy, const BeatDrive& drive,
                               const std::array<LeafletState, kValveCount>& leaflets,
                               AlgebraicQuantities* out) const {
-  namespace s = state;
   const AlgebraicQuantities d = derived(t_s, y, drive);
+  derivatives_from(d, y, dy, leaflets);
+  if (out) *out = d;
+}
+
+void Circulation::linearisation(double t_s, const double* y, double* dydt, double* J, double* dfdt,
+                                const BeatDrive& drive,
+                                const std::array<LeafletState, kValveCount>& leaflets) const {
+  const Activations a = activations(t_s, drive);
+  const AlgebraicQuantities d = derived_at(a, y);
+  derivatives_from(d, y, dydt, leaflets);
+  jacobian_from(a, d, y, J, leaflets);
+  time_derivative_from(a, J, y, dfdt);
+}
+
+void Circulation::derivatives_from(const AlgebraicQuantities& d, const double* y, double* dy,
+                                   const std::array<LeafletState, kValveCount>& leaflets) const {
+  namespace s = state;
   dy[s::V_la] = d.Q_pvn - d.Q_mi;
   dy[s::V_lv] = d.Q_mi - d.Q_ao;
   dy[s::V_ra] = d.Q_svn - d.Q_ti;
@@ -116,23 +136,28 @@ void Circulation::derivatives(double t_s, const double* y, double* dy, const Bea
     dy[s::theta_mi + k] = moving ? y[s::omega_mi + k] : 0.0;
     dy[s::omega_mi + k] = moving ? d.accel[k] : 0.0;
   }
-  if (out) *out = d;
 }
 
-std::array<double, 4> Circulation::elastances(double t_s, const BeatDrive& drive) const {
-  const auto [ev, ea, lv] = activations(t_s, drive);
+std::array<double, 4> Circulation::elastances(const Activations& a) const {
+  const auto& [ev, ea, lv] = a;
   return {la_.elastance_mmHg_per_ml(ea), lv.elastance_mmHg_per_ml(ev),
           ra_.elastance_mmHg_per_ml(ea), rv_.elastance_mmHg_per_ml(ev)};
 }
 
 void Circulation::jacobian(double t_s, const double* y, double* J, const BeatDrive& drive,
                            const std::array<LeafletState, kValveCount>& leaflets) const {
+  const Activations a = activations(t_s, drive);
+  jacobian_from(a, derived_at(a, y), y, J, leaflets);
+}
+
+void Circulation::jacobian_from(const Activations& act, const AlgebraicQuantities& d,
+                                const double* y, double* J,
+                                const std::array<LeafletState, kValveCount>& leaflets) const {
   namespace s = state;
   constexpr std::size_t n = kStateCount;
   std::fill(J, J + n * n, 0.0);
   auto at = [J](std::size_t i, std::size_t j) -> double& { return J[i * n + j]; };
-  const AlgebraicQuantities d = derived(t_s, y, drive);
-  const auto E = elastances(t_s, drive);  // dP_chamber / dV_chamber
+  const auto E = elastances(act);  // dP_chamber / dV_chamber
 
   // Each valve flow depends on one upstream and one downstream pressure; each pressure is a
   // chamber (state V, slope E) or a vessel (state P, slope 1).
@@ -211,27 +236,46 @@ void Circulation::jacobian(double t_s, const double* y, double* J, const BeatDri
 
 void Circulation::time_derivative(double t_s, const double* y, double* dfdt, const BeatDrive& drive,
                                   const std::array<LeafletState, kValveCount>& leaflets) const {
-  namespace s = state;
-  constexpr std::size_t n = kStateCount;
-  const auto [ev, ea, lv] = activations(t_s, drive);
-  const std::array<std::pair<const Chamber*, const Activation*>, 4> chambers = {
-      {{&la_, &ea}, {&lv, &ev}, {&ra_, &ea}, {&rv_, &ev}}};
-  constexpr std::array<std::size_t, 4> volume = {s::V_la, s::V_lv, s::V_ra, s::V_rv};
-  std::fill(dfdt, dfdt + n, 0.0);
-  auto contributes = [&](std::size_t c) {
-    return chambers[c].second->de_dt_per_s != 0.0 && chambers[c].first->E_active_mmHg_per_ml != 0.0;
-  };
+  const Activations a = activations(t_s, drive);
   // No chamber's elastance changes (diastole of a rhythm without atrial contraction): df/dt = 0
   // without the Jacobian.
-  if (!(contributes(0) || contributes(1) || contributes(2) || contributes(3))) return;
-  std::array<double, n * n> J;
-  jacobian(t_s, y, J.data(), drive, leaflets);
+  if (!elastance_changes(a)) {
+    std::fill(dfdt, dfdt + kStateCount, 0.0);
+    return;
+  }
+  std::array<double, kStateCount * kStateCount> J;
+  jacobian_from(a, derived_at(a, y), y, J.data(), leaflets);
+  time_derivative_from(a, J.data(), y, dfdt);
+}
+
+namespace {
+/// The chambers with the activation that drives each (la, lv, ra, rv), and their volume states.
+constexpr std::array<std::size_t, 4> kChamberVolume = {state::V_la, state::V_lv, state::V_ra,
+                                                       state::V_rv};
+bool contributes(const Chamber& ch, const Activation& a) {
+  return a.de_dt_per_s != 0.0 && ch.E_active_mmHg_per_ml != 0.0;
+}
+}  // namespace
+
+bool Circulation::elastance_changes(const Activations& a) const {
+  return contributes(la_, a.atria) || contributes(a.lv, a.ventricle) || contributes(ra_, a.atria) ||
+         contributes(rv_, a.ventricle);
+}
+
+void Circulation::time_derivative_from(const Activations& a, const double* J, const double* y,
+                                       double* dfdt) const {
+  constexpr std::size_t n = kStateCount;
+  const auto& [ev, ea, lv] = a;
+  const std::array<std::pair<const Chamber*, const Activation*>, 4> chambers = {
+      {{&la_, &ea}, {&lv, &ev}, {&ra_, &ea}, {&rv_, &ev}}};
+  const std::array<std::size_t, 4>& volume = kChamberVolume;
+  std::fill(dfdt, dfdt + n, 0.0);
   for (std::size_t c = 0; c < 4; ++c) {
     const Chamber& ch = *chambers[c].first;
-    const Activation& a = *chambers[c].second;
-    if (!contributes(c)) continue;
-    const double dP_dt = ch.E_active_mmHg_per_ml * a.de_dt_per_s * (y[volume[c]] - ch.V0_ml);
-    const double w = dP_dt / ch.elastance_mmHg_per_ml(a);
+    const Activation& act = *chambers[c].second;
+    if (!contributes(ch, act)) continue;
+    const double dP_dt = ch.E_active_mmHg_per_ml * act.de_dt_per_s * (y[volume[c]] - ch.V0_ml);
+    const double w = dP_dt / ch.elastance_mmHg_per_ml(act);
     for (std::size_t i = 0; i < n; ++i) dfdt[i] += J[i * n + volume[c]] * w;
   }
 }

@@ -112,6 +112,12 @@ class Circulation {
   /// df/dt = sum_ch (df/dV_ch) (dP_ch/dt) / E_ch(t).
   void time_derivative(double t_s, const double* y, double* dfdt, const BeatDrive& drive,
                        const std::array<LeafletState, kValveCount>& leaflets) const;
+  /// dy/dt, the Jacobian and df/dt at one (t, y) (a Rosenbrock step's start): the same numbers
+  /// as derivatives(), jacobian() and time_derivative(), from one evaluation of the activations
+  /// and the algebraic quantities and one Jacobian.
+  void linearisation(double t_s, const double* y, double* dydt, double* J, double* dfdt,
+                     const BeatDrive& drive,
+                     const std::array<LeafletState, kValveCount>& leaflets) const;
   /// Algebraic quantities only (pressures, flows, valve forces).
   AlgebraicQuantities derived(double t_s, const double* y, const BeatDrive& drive) const;
 
@@ -133,8 +139,18 @@ class Circulation {
     Chamber lv;  ///< the LV with this beat's E_active
   };
   Activations activations(double t_s, const BeatDrive& drive) const;
-  /// Chamber elastances E(t) [mmHg/ml] at t for the drive (la, lv, ra, rv).
-  std::array<double, 4> elastances(double t_s, const BeatDrive& drive) const;
+  /// Chamber elastances E(t) [mmHg/ml] for the activations (la, lv, ra, rv).
+  std::array<double, 4> elastances(const Activations& a) const;
+  /// Whether any chamber's elastance changes with t (df/dt is zero otherwise).
+  bool elastance_changes(const Activations& a) const;
+  AlgebraicQuantities derived_at(const Activations& a, const double* y) const;
+  void derivatives_from(const AlgebraicQuantities& d, const double* y, double* dydt,
+                        const std::array<LeafletState, kValveCount>& leaflets) const;
+  void jacobian_from(const Activations& a, const AlgebraicQuantities& d, const double* y, double* J,
+                     const std::array<LeafletState, kValveCount>& leaflets) const;
+  /// df/dt = sum_ch (df/dV_ch) (dP_ch/dt) / E_ch(t) from the Jacobian J at the same (t, y).
+  void time_derivative_from(const Activations& a, const double* J, const double* y,
+                            double* dfdt) const;
   Chamber la_, lv_, ra_, rv_;
   bool atria_active_;
   std::array<ValveLaw, kValveCount> valves_;

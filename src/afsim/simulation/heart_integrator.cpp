@@ -43,8 +43,10 @@ using HeartOneStepStepper =
     OneStepStepper<Method, HeartProblem, kStateCount, HeartProblem::kEventCount,
                    BeatRecorder::kIntegrandCount>;
 
-std::unique_ptr<Stepper> make_stepper(const Parameters& p, HeartProblem& problem, const State& y0) {
-  const StepperSettings s = stepper_settings(p);
+}  // namespace
+
+std::unique_ptr<Stepper> make_stepper(const Parameters& p, const StepperSettings& s,
+                                      HeartProblem& problem, const State& y0) {
   switch (p.solver.method) {
     case SolverMethod::cvodes:
       break;
@@ -60,7 +62,6 @@ std::unique_ptr<Stepper> make_stepper(const Parameters& p, HeartProblem& problem
   }
   return std::make_unique<CvodesStepper>(problem, s, 0.0, y0.data());
 }
-}  // namespace
 
 HeartIntegrator::HeartIntegrator(const Parameters& p) : HeartIntegrator(p, StepperFactory{}) {}
 
@@ -69,7 +70,7 @@ HeartIntegrator::HeartIntegrator(const Parameters& p, const StepperFactory& fact
       problem_(p),
       recorder_(p.simulation.closure, p.simulation.end_diastole),
       y_(problem_.circulation.initial_state()) {
-  stepper_ = factory ? factory(problem_, y_) : make_stepper(p, problem_, y_);
+  stepper_ = factory ? factory(problem_, y_) : make_stepper(p, stepper_settings(p), problem_, y_);
   if (!stepper_) throw SolverError("HeartIntegrator: the stepper factory made no stepper");
 }
 

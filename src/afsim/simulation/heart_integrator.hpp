@@ -55,6 +55,10 @@ class HeartProblem final : public StepperProblem {
   void time_derivative(double t_s, const double* y, double* dfdt) override {
     circulation.time_derivative(t_s, y, dfdt, drive, modes);
   }
+  /// rhs, jacobian and time_derivative at one (t, y) in one call (Rosenbrock methods).
+  void linearise(double t_s, const double* y, double* dydt, double* J, double* dfdt) {
+    circulation.linearisation(t_s, y, dydt, J, dfdt, drive, modes);
+  }
   void events(double t_s, const double* y, double* g) override;
   void integrands(double t_s, const double* y, double* q) override;
 
@@ -67,6 +71,11 @@ class HeartProblem final : public StepperProblem {
 /// The tolerances and limits of p.solver as every stepper takes them: rtol, atol times each
 /// state's typical magnitude (solver.state_scale), max_step_s, the Jacobian choice.
 StepperSettings stepper_settings(const Parameters& p);
+
+/// The stepper of p.solver.method with settings s (usually stepper_settings(p); a benchmark
+/// may add a rejection observer) over `problem`, starting at (t = 0, y0).
+std::unique_ptr<Stepper> make_stepper(const Parameters& p, const StepperSettings& s,
+                                      HeartProblem& problem, const State& y0);
 
 /// Makes the stepper of a HeartIntegrator over its problem, starting at (t = 0, y0). It lets a
 /// caller (a benchmark, a test) integrate with a method that has no solver.method key.

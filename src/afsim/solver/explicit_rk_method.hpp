@@ -171,6 +171,7 @@ class ExplicitRkStepper {
     std::copy(y, y + N, y_.begin());
     k1_valid_ = false;
     err_old_ = 1e-4;
+    accepted_since_reset_ = 0;
     // Dense output on the empty step [t, t]: the constant y.
     for (std::size_t i = 0; i < N; ++i) {
       r_[0][i] = y_[i];
@@ -248,6 +249,7 @@ class ExplicitRkStepper {
         double h_new = h / fac;
         err_old_ = std::max(err, 1e-4);
         ++counters_.accepted_steps;
+        ++accepted_since_reset_;
         detect_stiffness(h);
         prepare_dense(h);
         y_ = y1_;
@@ -262,6 +264,9 @@ class ExplicitRkStepper {
         return StepStatus::accepted;
       }
       ++counters_.rejected_steps;
+      if (settings_.rejection_observer)
+        settings_.rejection_observer->rejected(
+            {t_, h, finite ? err : HUGE_VAL, accepted_since_reset_});
       rejected_before = true;
       h_proposed_ = finite ? h / std::min(1.0 / kFacMin, fac11 / kSafety) : h * kFacMin;
       if (++rejections > settings_.max_rejections_per_step) {
@@ -400,6 +405,7 @@ class ExplicitRkStepper {
   double stiffness_ratio_ = 0;
   double last_error_norm_ = 0;
   bool k1_valid_ = false;
+  std::int64_t accepted_since_reset_ = 0;
   std::array<double, N> y_{}, y1_{}, y6_{}, ys_{}, err_{};
   std::array<std::array<double, N>, 7> k_{};  ///< stages k1..k7 (k_[0] = f(t, y), FSAL)
   std::array<std::array<double, N>, 5> r_{};

@@ -24,6 +24,8 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "afsim/solver/rejection_observer.hpp"
+
 namespace afsim {
 
 /// y' = f(t, y): `rhs` writes dy/dt for the N states.
@@ -41,6 +43,14 @@ concept OdeSystemWithJacobian = OdeSystem<S> &&
   {s.time_derivative(t, y, out)};
 };
 
+/// A system that gives f, J and df/dt at one (t, y) in one call (the start of a Rosenbrock
+/// step), sharing what the three have in common; the method uses it when it exists.
+template <class S>
+concept OdeSystemWithLinearisation = OdeSystemWithJacobian<S> &&
+    requires(S& s, double t, const double* y, double* f, double* J, double* dfdt) {
+  {s.linearise(t, y, f, J, dfdt)};
+};
+
 template <std::size_t N>
 struct OneStepSettings {
   double rtol = 1e-6;
@@ -49,6 +59,7 @@ struct OneStepSettings {
   double h_max_s = 0;            ///< 0: unlimited
   double h_min_s = 1e-14;        ///< below this a step is a failure (StepStatus::step_too_small)
   std::int64_t max_rejections_per_step = 50;
+  RejectionObserver* rejection_observer = nullptr;  ///< diagnostics only (may be null)
 };
 
 struct OneStepCounters {

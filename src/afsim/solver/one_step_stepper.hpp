@@ -152,6 +152,7 @@ class OneStepStepper final : public Stepper {
     o.rtol = s.rtol;
     for (std::size_t i = 0; i < N && i < s.atol.size(); ++i) o.atol[i] = s.atol[i];
     o.h_max_s = s.max_step_s;
+    o.rejection_observer = s.rejection_observer;
     return o;
   }
 

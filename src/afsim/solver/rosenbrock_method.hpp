@@ -273,6 +273,7 @@ class RosenbrockStepper {
     std::copy(y, y + N, y_.begin());
     y0_ = y_;
     have_history_ = false;
+    accepted_since_reset_ = 0;
   }
 
   /// One accepted step from t() towards t_limit (> t()), ending exactly at t_limit if it
@@ -280,11 +281,15 @@ class RosenbrockStepper {
   template <OdeSystemWithJacobian Sys>
   StepStatus step(Sys& sys, double t_limit) {
     if (!(t_limit > t_)) return StepStatus::step_too_small;
-    sys.rhs(t_, y_.data(), f0_.data());
+    if constexpr (OdeSystemWithLinearisation<Sys>) {
+      sys.linearise(t_, y_.data(), f0_.data(), jac_.data(), ft_.data());
+    } else {
+      sys.rhs(t_, y_.data(), f0_.data());
+      sys.jacobian(t_, y_.data(), jac_.data());
+      sys.time_derivative(t_, y_.data(), ft_.data());
+    }
     ++counters_.rhs_evaluations;
-    sys.jacobian(t_, y_.data(), jac_.data());
     ++counters_.jacobian_evaluations;
-    sys.time_derivative(t_, y_.data(), ft_.data());
     if (!all_finite(f0_) || !all_finite(jac_) || !all_finite(ft_)) return StepStatus::non_finite;
 
     double h =
@@ -333,9 +338,13 @@ class RosenbrockStepper {
         if (rejected) h_new = std::min(h_new, h_step);
         h_ = h_new;
         ++counters_.accepted_steps;
+        ++accepted_since_reset_;
         return StepStatus::accepted;
       }
       ++counters_.rejected_steps;
+      if (settings_.rejection_observer)
+        settings_.rejection_observer->rejected(
+            {t_, h_step, finite ? err : HUGE_VAL, accepted_since_reset_});
       rejected = true;
       failed_non_finite = !finite;
       h = h_new;
@@ -419,7 +428,8 @@ class RosenbrockStepper {
     return error_norm<N>(u_last, y_.data(), y_new_.data(), settings_.rtol, settings_.atol);
   }
 
-  void accept(double h_step, double t_end) {
+  /// The dense-output coefficients q_k = sum_j D_kj U_j of the stages just computed.
+  void dense_coefficients() {
     for (std::size_t r = 0; r < kDense; ++r) {
       q_[r].fill(0.0);
       for (std::size_t j = 0; j < kStages; ++j) {
@@ -427,6 +437,10 @@ class RosenbrockStepper {
         for (std::size_t k = 0; k < N; ++k) q_[r][k] += drj * u_[j][k];
       }
     }
+  }
+
+  void accept(double h_step, double t_end) {
+    dense_coefficients();
     y0_ = y_;
     y_ = y_new_;
     t_prev_ = t_;
@@ -477,6 +491,7 @@ class RosenbrockStepper {
   double h_acc_ = 0;
   double err_acc_ = 0;
   bool have_history_ = false;
+  std::int64_t accepted_since_reset_ = 0;
   std::array<double, N> y_{};
   std::array<double, N> y0_{};  // state at t_prev_ (dense output)
   std::array<double, N> y_new_{};

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "afsim/solver/rejection_observer.hpp"
 #include "afsim/solver/solver_statistics.hpp"
 
 namespace afsim {
@@ -50,6 +51,8 @@ struct StepperSettings {
   std::vector<double> atol;  ///< per state
   double max_step_s = 0;     ///< 0: unlimited
   bool analytic_jacobian = true;
+  /// Told of every rejected step attempt (one-step methods; CVODES does not report them).
+  RejectionObserver* rejection_observer = nullptr;
 };
 
 enum class AdvanceResult : std::uint8_t {
