@@ -3,7 +3,10 @@
 // solve with it once per stage (Rodas4 has 6 stages, so 6 solves), with the two Newton-matrix
 // solvers of solver/rosenbrock_method.hpp:
 //
-//   BM_NewtonStep<SparseSolver>  SparseNewtonMatrix<22> (the default): analysed pattern, static
+//   BM_NewtonStep<StaticSparseSolver>  StaticSparseNewtonMatrix<22, CirculationJacobianPattern>
+//                                (the circulation's default): the pattern known when compiling,
+//                                straight-line elimination and solves, partial-pivoting fallback
+//   BM_NewtonStep<SparseSolver>  SparseNewtonMatrix<22>: the pattern analysed at run time, static
 //                                pivots in a short-chain order, partial-pivoting fallback
 //   BM_NewtonStep<DenseLuSolver> DenseLuNewtonMatrix<22>: the project's DenseLu<N> (skips zeros)
 //   BM_NewtonStep<EigenSolver>   EigenNewtonMatrix<22>: Eigen::PartialPivLU, fixed size
@@ -26,11 +29,13 @@
 
 #include "afsim/input/config_loader.hpp"
 #include "afsim/model/circulation.hpp"
+#include "afsim/model/jacobian_pattern.hpp"
 #include "afsim/rhythm/beat_schedule.hpp"
 #include "afsim/rhythm/rr_generator.hpp"
 #include "afsim/simulation/heart_integrator.hpp"
 #include "afsim/solver/rosenbrock_method.hpp"
 #include "afsim/solver/sparse_newton_matrix.hpp"
+#include "afsim/solver/static_sparse_newton_matrix.hpp"
 #include "sample_at.hpp"
 
 namespace {
@@ -136,15 +141,20 @@ void BM_Solve(benchmark::State& st) {
   st.SetItemsProcessed(st.iterations());
 }
 
+using StaticSparseSolver =
+    afsim::StaticSparseNewtonMatrix<kStateCount, afsim::CirculationJacobianPattern>;
 using SparseSolver = afsim::SparseNewtonMatrix<kStateCount>;
 using DenseLuSolver = afsim::DenseLuNewtonMatrix<kStateCount>;
 using EigenSolver = afsim::EigenNewtonMatrix<kStateCount>;
+BENCHMARK_TEMPLATE(BM_NewtonStep, StaticSparseSolver);
 BENCHMARK_TEMPLATE(BM_NewtonStep, SparseSolver);
 BENCHMARK_TEMPLATE(BM_NewtonStep, DenseLuSolver);
 BENCHMARK_TEMPLATE(BM_NewtonStep, EigenSolver);
+BENCHMARK_TEMPLATE(BM_Factor, StaticSparseSolver);
 BENCHMARK_TEMPLATE(BM_Factor, SparseSolver);
 BENCHMARK_TEMPLATE(BM_Factor, DenseLuSolver);
 BENCHMARK_TEMPLATE(BM_Factor, EigenSolver);
+BENCHMARK_TEMPLATE(BM_Solve, StaticSparseSolver);
 BENCHMARK_TEMPLATE(BM_Solve, SparseSolver);
 BENCHMARK_TEMPLATE(BM_Solve, DenseLuSolver);
 BENCHMARK_TEMPLATE(BM_Solve, EigenSolver);

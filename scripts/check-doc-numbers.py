@@ -192,7 +192,13 @@ def check_block(run: Run, source: str, vary: str | None, block: str) -> tuple[li
             problems.append(f"no line of {source} of run {run.name} is like: {line}")
             rewritten.append(line)
             continue
-        m = candidates[0]
+        # The run's line nearest the doc's (fewest numbers that differ, then the smallest
+        # relative differences): with a varying column every row of a table is a candidate.
+        def distance(c):
+            diffs = [abs(float(g) - float(q)) / max(abs(float(q)), 1e-300)
+                     for g, q in zip(c.groups(), numbers)]
+            return (sum(printed(float(g), q) != q for g, q in zip(c.groups(), numbers)), sum(diffs))
+        m = min(candidates, key=distance)
         problems.append(f"{source} of run {run.name} prints: {m.group(0)}\n    the doc has: {line}")
         # Rebuild the line with the run's numbers at the doc's precision.
         out, last = [], 0

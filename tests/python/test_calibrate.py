@@ -7,6 +7,7 @@ bpm), 20 beats after 10 transient: well under a second a fit."""
 
 import json
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -323,9 +324,14 @@ def test_not_identifiable_is_a_user_warning_with_the_cli_words(case, afsim_cli):
     assert r.correlation.iloc[0, 1] < -0.999
     got = caught_warnings(lambda: afsim.calibrate(path, threads=2))
     assert got == cli_warnings(afsim_cli, path, "--threads", "2")
-    assert got == ["the targets do not identify the parameters (condition 3.29e+04 > 1e+03): "
-                   "systemic.arterioles_R_mmHg_s_per_ml and systemic.capillaries_R_mmHg_s_per_ml "
-                   "trade off: fix or measure one"]
+    # The condition number of this near-singular fit is finite-difference noise (3.29e+04 and
+    # 9.29e+04 from round-off changes of the solver): the words are fixed, the number only > 1e3.
+    assert len(got) == 1
+    m = re.fullmatch(r"the targets do not identify the parameters \(condition (\S+) > 1e\+03\): "
+                     r"systemic\.arterioles_R_mmHg_s_per_ml and "
+                     r"systemic\.capillaries_R_mmHg_s_per_ml trade off: fix or measure one", got[0])
+    assert m, got[0]
+    assert float(m.group(1)) > 1e3
 
 
 def test_no_convergence_and_a_bound_are_user_warnings_with_the_cli_words(case, afsim_cli):

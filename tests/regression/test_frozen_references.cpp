@@ -387,8 +387,13 @@ struct CrossBound {
 //   rodas5p (1e-5)    1.4e-3 / 5.3e-2   dopri5 (1e-5) 4.6e-3 / 4.1e-2
 // (an end-systole on the zero of dP_ao with ideal valves is the instant most sensitive to the
 // solution's error: docs/model-choices.md, "Integration method").
+// The worst SD is round-off spread, not a property of the method (2026-12-25): rodas4 on
+// korakianitis-shi-2006-ideal-valves gives 0.063, 0.065, 0.077, 0.079 and 0.109 with rtol
+// 0.9999e-4, 1.0001e-4, 1.00001e-4, 0.99999e-4 and 1e-4 (the static sparse LU; 0.069 with the
+// run-time one), and CVODES at rtol 1e-7 gives 0.055 against this CVODES reference: the SDs of
+// that periodic run are on the scale of the reference's own error. The bound covers that spread.
 constexpr CrossBound kCrossBounds[] = {
-    {"rodas4", 5e-3, 1e-1},
+    {"rodas4", 5e-3, 1.5e-1},
     {"rodas5p", 3e-3, 1e-1},
     {"dopri5", 1e-2, 2e-1},
 };

@@ -4,10 +4,12 @@
 #include <cmath>
 #include <sstream>
 
+#include "afsim/model/jacobian_pattern.hpp"
 #include "afsim/solver/cvodes_stepper.hpp"
 #include "afsim/solver/explicit_rk_method.hpp"
 #include "afsim/solver/one_step_stepper.hpp"
 #include "afsim/solver/rosenbrock_method.hpp"
+#include "afsim/solver/static_sparse_newton_matrix.hpp"
 
 namespace afsim {
 
@@ -42,6 +44,8 @@ template <class Method>
 using HeartOneStepStepper =
     OneStepStepper<Method, HeartProblem, kStateCount, HeartProblem::kEventCount,
                    BeatRecorder::kIntegrandCount>;
+// The circulation's Newton matrix, analysed when compiling on its Jacobian's pattern.
+using HeartNewtonMatrix = StaticSparseNewtonMatrix<kStateCount, CirculationJacobianPattern>;
 
 }  // namespace
 
@@ -51,11 +55,13 @@ std::unique_ptr<Stepper> make_stepper(const Parameters& p, const StepperSettings
     case SolverMethod::cvodes:
       break;
     case SolverMethod::rodas4:
-      return std::make_unique<HeartOneStepStepper<RosenbrockStepper<kStateCount>>>(
-          problem, s, 0.0, y0.data(), "Rodas4 (Hairer & Wanner), analytic Jacobian, dense LU");
+      return std::make_unique<
+          HeartOneStepStepper<RosenbrockStepper<kStateCount, Rodas4, HeartNewtonMatrix>>>(
+          problem, s, 0.0, y0.data(), "Rodas4 (Hairer & Wanner), analytic Jacobian, sparse LU");
     case SolverMethod::rodas5p:
-      return std::make_unique<HeartOneStepStepper<RosenbrockStepper<kStateCount, Rodas5P>>>(
-          problem, s, 0.0, y0.data(), "Rodas5P (Steinebach 2023), analytic Jacobian, dense LU");
+      return std::make_unique<
+          HeartOneStepStepper<RosenbrockStepper<kStateCount, Rodas5P, HeartNewtonMatrix>>>(
+          problem, s, 0.0, y0.data(), "Rodas5P (Steinebach 2023), analytic Jacobian, sparse LU");
     case SolverMethod::dopri5:
       return std::make_unique<HeartOneStepStepper<ExplicitRkStepper<kStateCount>>>(
           problem, s, 0.0, y0.data(), "Dormand-Prince 5(4), FSAL, PI control");

@@ -38,7 +38,13 @@
 // First step: settings.h_initial_s, else Hairer's starting step estimate (HINIT of dopri5.f,
 // Hairer, Norsett & Wanner, Solving ODE I, Sec. II.4), which costs one extra f evaluation.
 //
-// Linear algebra: fixed size, no heap. NewtonMatrix is SparseNewtonMatrix<N> (the default
+// Linear algebra: fixed size, no heap. NewtonMatrix is StaticSparseNewtonMatrix<N, Pattern>
+// for a system whose Jacobian pattern is known when compiling (the circulation's,
+// model/jacobian_pattern.hpp: static_sparse_newton_matrix.hpp, the same elimination as
+// SparseNewtonMatrix's expanded into straight-line code; 267 ns CPU for the form + factor +
+// 6 solves below, against 601 ns for SparseNewtonMatrix in the same run, 2026-12-25,
+// build/bench/bench_linear_algebra --benchmark_repetitions=5
+// --benchmark_report_aggregates_only=true, load ~3.5), SparseNewtonMatrix<N> (the default
 // for 8 <= N <= 64: sparse_newton_matrix.hpp, the analysed sparsity pattern in an order with
 // short dependency chains, static pivots, a growth check and DenseLu as the fallback),
 // DenseLuNewtonMatrix<N> (the project's DenseLu<N>, partial pivoting on the matrix's
