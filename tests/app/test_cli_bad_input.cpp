@@ -286,6 +286,15 @@ TEST_F(CliBadInput, ClosureAngleNeedsDynamicValves) {
                      {"simulation.closure", "angle", "valves.model", "dynamic", "ideal"});
 }
 
+TEST_F(CliBadInput, DifferenceQuotientJacobianIsForCvodesOnly) {
+  expect_input_error({"run", "--set", "solver.jacobian=\"difference_quotient\""},
+                     {"solver.jacobian", "difference_quotient", "cvodes", "rodas4", "analytic"});
+  expect_input_error(
+      {"run", "--set", "solver.jacobian=\"difference_quotient\"", "--set",
+       "solver.method=\"dopri5\""},
+      {"solver.jacobian", "difference_quotient", "cvodes", "dopri5 uses no Jacobian"});
+}
+
 TEST_F(CliBadInput, RrMinNotBelowMeanRr) {
   expect_input_error({"run", "--rhythm", "fixed", "--hr", "250", "--set", "rhythm.rr_min_s=0.3"},
                      {"rhythm.rr_min_s", "mean RR"});

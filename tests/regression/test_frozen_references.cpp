@@ -61,6 +61,7 @@ struct Case {
   std::string name;
   std::string preset;
   std::vector<std::string> overrides;
+  std::vector<std::string> methods;  ///< the methods it applies to; empty: every method
 };
 
 // CTest lists a parameterised test with its parameter: the case's name, not its bytes.
@@ -78,6 +79,8 @@ std::vector<Case> load_cases() {
     k.preset = c["preset"].value<std::string>().value();
     if (const toml::array* s = c["set"].as_array())
       for (const toml::node& v : *s) k.overrides.push_back(v.value<std::string>().value());
+    if (const toml::array* m = c["methods"].as_array())
+      for (const toml::node& v : *m) k.methods.push_back(v.value<std::string>().value());
     cases.push_back(std::move(k));
   }
   return cases;
@@ -88,6 +91,12 @@ struct Method {
   std::string name;
   std::vector<std::string> overrides;
 };
+
+/// Whether case c runs with method m (cases.toml's `methods`; every method when absent).
+bool applies(const Case& c, const Method& m) {
+  return c.methods.empty() ||
+         std::find(c.methods.begin(), c.methods.end(), m.name) != c.methods.end();
+}
 std::vector<Method> methods() {
   // Each at the tolerances it is validated at: rodas4 at the preset's, CVODES (the reference)
   // and the others at rtol 1e-5, atol 3e-6 (docs/model-choices.md, "Integration method").
@@ -336,6 +345,7 @@ TEST_P(FrozenReference, SameMethodAgreesTo1e9) {
   if (update_mode()) GTEST_SKIP() << "AFSIM_UPDATE_REFERENCES is set: writing, not comparing";
   const Case& c = GetParam();
   for (const Method& m : methods()) {
+    if (!applies(c, m)) continue;
     SCOPED_TRACE("method " + m.name);
     nlohmann::json file;
     ASSERT_TRUE(load_reference_file(reference_path(m), file));
@@ -365,9 +375,9 @@ TEST(FrozenReferences, EveryReferenceCaseIsStillACase) {
     ASSERT_TRUE(reference_case_names(ref, reference_path(m).string(), names));
     for (const std::string& name : names) {
       bool found = false;
-      for (const Case& c : cases) found = found || c.name == name;
+      for (const Case& c : cases) found = found || (c.name == name && applies(c, m));
       EXPECT_TRUE(found) << "reference-" << m.name << ".json has case '" << name
-                         << "' that cases.toml no longer lists";
+                         << "' that cases.toml no longer lists for " << m.name;
     }
   }
 }
@@ -410,6 +420,7 @@ TEST(FrozenReferences, OneStepMethodsAgreeWithCvodes) {
     double worst_mean = 0, worst_sd = 0;
     std::string where_mean, where_sd;
     for (const Case& c : load_cases()) {
+      if (!applies(c, cvodes) || !applies(c, method)) continue;
       FrozenCase r0, r1;
       ASSERT_TRUE(read_frozen_case(cv, c.name, reference_path(cvodes).string(), r0));
       ASSERT_TRUE(read_frozen_case(other, c.name, reference_path(method).string(), r1));
@@ -442,7 +453,8 @@ TEST(FrozenReferences, Regenerate) {
     out["transient_beats"] = kTransientBeats;
     out["collected_beats"] = kCollectedBeats;
     out["trace_dt_s"] = kTraceDt_s;
-    for (const Case& c : load_cases()) out["cases"][c.name] = run_case(c, m);
+    for (const Case& c : load_cases())
+      if (applies(c, m)) out["cases"][c.name] = run_case(c, m);
     write_file_atomically(reference_path(m), out.dump(1) + "\n");
   }
 }

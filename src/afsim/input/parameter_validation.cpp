@@ -179,6 +179,18 @@ void validate_parameters(const Parameters& p) {
                       std::string(to_string(p.valves.model)) +
                       " valves have no leaflet angle): set simulation.closure = \"auto\" (or " +
                       "\"flow\") with them, e.g. --set 'simulation.closure=\"auto\"'");
+  // Only CVODES can use a difference-quotient Jacobian (its Newton iteration converges with an
+  // approximate one); a Rosenbrock method's order needs the exact Jacobian, and dopri5 uses none,
+  // so for them the key would change nothing (their numbers were bit-identical with it).
+  if (p.solver.jacobian == JacobianMethod::difference_quotient &&
+      p.solver.method != SolverMethod::cvodes)
+    throw ConfigError(
+        "solver.jacobian = \"difference_quotient\" is for solver.method = "
+        "\"cvodes\" only (" +
+        std::string(to_string(p.solver.method)) +
+        (p.solver.method == SolverMethod::dopri5 ? " uses no Jacobian"
+                                                 : " needs the analytic Jacobian for its order") +
+        "): set solver.jacobian = \"analytic\", or solver.method = \"cvodes\"");
   const double mean_rr = 60.0 / p.rhythm.hr_bpm;
   if (p.rhythm.kind == RhythmKind::recorded) {
     if (p.rhythm.rr_file.empty())
