@@ -1,4 +1,4 @@
-// ExplicitRkStepper (Dormand-Prince 5(4), dopri5.f): observed orders of the solution, of the
+// ExplicitRkMethod (Dormand-Prince 5(4), dopri5.f): observed orders of the solution, of the
 // embedded error estimate and of the dense output against exact solutions; an adaptive run on the
 // Arenstorf orbit; stiffness detection; t_limit; FSAL evaluation counts; status codes; no heap
 // allocation. Measured values are recorded as test properties (--gtest_output=xml) and printed
@@ -95,7 +95,7 @@ TEST(DormandPrince5Tableau, IsConsistent) {
   EXPECT_NEAR(T::d1 + T::d3 + T::d4 + T::d5 + T::d6 + T::d7, 0.0, 1e-14);
 }
 
-TEST(ExplicitRkStepper, FixedStepGlobalErrorIsOrderFive) {
+TEST(ExplicitRkMethod, FixedStepGlobalErrorIsOrderFive) {
   // Over three periods of y1. DP5's principal error coefficients are small (the pair was built
   // for that), so the h^6 terms dominate at coarse steps: the observed order falls to 5 from
   // above (measured pairwise: 7.2, 6.7, 6.1, 5.5, 5.2, 5.1 from h = 1 to h = 1/64). The fit uses
@@ -104,7 +104,7 @@ TEST(ExplicitRkStepper, FixedStepGlobalErrorIsOrderFive) {
   std::vector<double> hs, errs;
   for (int n : {320, 640, 1280}) {
     const double h = t_end / n;
-    ExplicitRkStepper<2> st(fixed_step_settings(h));
+    ExplicitRkMethod<2> st(fixed_step_settings(h));
     Riccati sys;
     const auto y0 = Riccati::exact(0.0);
     st.reset(0.0, y0.data());
@@ -124,14 +124,14 @@ TEST(ExplicitRkStepper, FixedStepGlobalErrorIsOrderFive) {
   EXPECT_LE(order, 5.4);
 }
 
-TEST(ExplicitRkStepper, EmbeddedErrorEstimateIsThatOfAnOrderFourMethod) {
+TEST(ExplicitRkMethod, EmbeddedErrorEstimateIsThatOfAnOrderFourMethod) {
   // One step from the exact solution at t = 0.3: the estimate y5 - y4 is the local error of the
   // order-4 solution, O(h^5); the local error of y5 itself is of higher order (local
   // extrapolation), O(h^6) in general. h = 0.2 .. 0.025 (at 0.0125 y5's error is round-off).
   const double t0 = 0.3;
   std::vector<double> hs, est, local5;
   for (double h = 0.2; h > 0.02; h /= 2) {
-    ExplicitRkStepper<2> st(unit_weight_settings(h));
+    ExplicitRkMethod<2> st(unit_weight_settings(h));
     Riccati sys;
     const auto y0 = Riccati::exact(t0);
     st.reset(t0, y0.data());
@@ -154,14 +154,14 @@ TEST(ExplicitRkStepper, EmbeddedErrorEstimateIsThatOfAnOrderFourMethod) {
   EXPECT_LT(local5.back(), 0.01 * est.back());  // measured ratio 1/182 at h = 0.025
 }
 
-TEST(ExplicitRkStepper, DenseOutputIsOrderFourInsideTheStep) {
+TEST(ExplicitRkMethod, DenseOutputIsOrderFourInsideTheStep) {
   // Local error of the interpolant ~ h^5 (order 4), approached from below: pairwise 3.8, 4.6,
   // 4.8, 4.9, 5.0 at theta = 0.5 from h = 0.4 to 0.0125; the fit uses h = 0.1 .. 0.0125.
   const double t0 = 0.3;
   for (double theta : {0.25, 0.5, 0.8}) {
     std::vector<double> hs, errs;
     for (double h = 0.1; h > 0.01; h /= 2) {
-      ExplicitRkStepper<2> st(fixed_step_settings(h));
+      ExplicitRkMethod<2> st(fixed_step_settings(h));
       Riccati sys;
       const auto y0 = Riccati::exact(t0);
       st.reset(t0, y0.data());
@@ -179,8 +179,8 @@ TEST(ExplicitRkStepper, DenseOutputIsOrderFourInsideTheStep) {
   }
 }
 
-TEST(ExplicitRkStepper, DenseOutputMatchesTheStepEnds) {
-  ExplicitRkStepper<2> st(fixed_step_settings(0.1));
+TEST(ExplicitRkMethod, DenseOutputMatchesTheStepEnds) {
+  ExplicitRkMethod<2> st(fixed_step_settings(0.1));
   Riccati sys;
   const auto y0 = Riccati::exact(0.0);
   st.reset(0.0, y0.data());
@@ -225,7 +225,7 @@ ArenstorfRun run_arenstorf(double tol) {
   OneStepSettings<4> s;
   s.rtol = tol;
   s.atol.fill(tol);
-  ExplicitRkStepper<4, Tableau> st(s);
+  ExplicitRkMethod<4, Tableau> st(s);
   Arenstorf sys;
   st.reset(0.0, Arenstorf::y0.data());
   while (below_step_cap(st) && st.t() < Arenstorf::period) {
@@ -238,7 +238,7 @@ ArenstorfRun run_arenstorf(double tol) {
   return r;
 }
 
-TEST(ExplicitRkStepper, AdaptiveArenstorfOrbitClosesToTheTolerance) {
+TEST(ExplicitRkMethod, AdaptiveArenstorfOrbitClosesToTheTolerance) {
   const ArenstorfRun r7 = run_arenstorf(1e-7);
   const ArenstorfRun r10 = run_arenstorf(1e-10);
   measured("arenstorf_tol1e-7_error", r7.position_error);
@@ -267,7 +267,7 @@ TEST(ExplicitRkStepper, AdaptiveArenstorfOrbitClosesToTheTolerance) {
 //   X = XEND     Y =  0.9940021016E+00  0.8911185692E-05
 //       tol=0.10D-06   fcn= 1442 step= 240 accpt= 216 rejct= 22
 // (NSTEP: accepted steps; rejct leaves out rejections before the first accepted step.)
-TEST(ExplicitRkStepper, ReproducesDopri5OnTheArenstorfOrbit) {
+TEST(ExplicitRkMethod, ReproducesDopri5OnTheArenstorfOrbit) {
   struct Reference {
     double x, y0, y1;
     long accepted;
@@ -292,7 +292,7 @@ TEST(ExplicitRkStepper, ReproducesDopri5OnTheArenstorfOrbit) {
   OneStepSettings<4> s;
   s.rtol = 1e-7;
   s.atol.fill(1e-7);
-  ExplicitRkStepper<4> st(s);
+  ExplicitRkMethod<4> st(s);
   Arenstorf sys;
   st.reset(0.0, Arenstorf::y0.data());
   std::size_t next = 0;
@@ -333,7 +333,7 @@ StiffRun run_stiff_cosine() {
   OneStepSettings<1> s;
   s.rtol = 1e-6;
   s.atol = {1e-6};
-  ExplicitRkStepper<1, Tableau> st(s);
+  ExplicitRkMethod<1, Tableau> st(s);
   StiffCosine sys;
   const double y0 = 0.0;
   st.reset(0.0, &y0);
@@ -351,7 +351,7 @@ StiffRun run_stiff_cosine() {
   return run;
 }
 
-TEST(ExplicitRkStepper, DetectsStiffness) {
+TEST(ExplicitRkMethod, DetectsStiffness) {
   const StiffRun run = run_stiff_cosine();
   const auto& c = run.counters;
   const double max_ratio = run.max_ratio;
@@ -371,11 +371,11 @@ TEST(ExplicitRkStepper, DetectsStiffness) {
   EXPECT_LT(run.final_error, 1e-6);
 }
 
-TEST(ExplicitRkStepper, DoesNotFlagANonStiffProblem) {
+TEST(ExplicitRkMethod, DoesNotFlagANonStiffProblem) {
   OneStepSettings<2> s;
   s.rtol = 1e-8;
   s.atol = {1e-8, 1e-8};
-  ExplicitRkStepper<2> st(s);
+  ExplicitRkMethod<2> st(s);
   Riccati sys;
   const auto y0 = Riccati::exact(0.0);
   st.reset(0.0, y0.data());
@@ -391,11 +391,11 @@ TEST(ExplicitRkStepper, DoesNotFlagANonStiffProblem) {
   EXPECT_GT(max_ratio, 0.0);  // the estimate is computed
 }
 
-TEST(ExplicitRkStepper, EndsExactlyAtTLimitAndKeepsTheControllersStep) {
+TEST(ExplicitRkMethod, EndsExactlyAtTLimitAndKeepsTheControllersStep) {
   OneStepSettings<2> s;
   s.rtol = 1e-8;
   s.atol = {1e-8, 1e-8};
-  ExplicitRkStepper<2> st(s);
+  ExplicitRkMethod<2> st(s);
   Riccati sys;
   const auto y0 = Riccati::exact(0.0);
   st.reset(0.0, y0.data());
@@ -425,12 +425,12 @@ TEST(ExplicitRkStepper, EndsExactlyAtTLimitAndKeepsTheControllersStep) {
   EXPECT_EQ(st.t(), t_stretch);
 }
 
-TEST(ExplicitRkStepper, HMaxBoundsEveryStep) {
+TEST(ExplicitRkMethod, HMaxBoundsEveryStep) {
   OneStepSettings<2> s;
   s.rtol = 1e-4;
   s.atol = {1e-4, 1e-4};
   s.h_max_s = 0.03;
-  ExplicitRkStepper<2> st(s);
+  ExplicitRkMethod<2> st(s);
   Riccati sys;
   const auto y0 = Riccati::exact(0.0);
   st.reset(0.0, y0.data());
@@ -441,12 +441,12 @@ TEST(ExplicitRkStepper, HMaxBoundsEveryStep) {
   EXPECT_GE(st.counters().accepted_steps, 67);  // 2 / 0.03
 }
 
-TEST(ExplicitRkStepper, FsalCostsSixEvaluationsPerStepPlusTheFirst) {
+TEST(ExplicitRkMethod, FsalCostsSixEvaluationsPerStepPlusTheFirst) {
   OneStepSettings<4> s;
   s.rtol = 1e-8;
   s.atol.fill(1e-8);
   s.h_initial_s = 1e-3;
-  ExplicitRkStepper<4> st(s);
+  ExplicitRkMethod<4> st(s);
   struct Counting : Arenstorf {
     long calls = 0;
     void rhs(double t, const double* y, double* out) {
@@ -467,7 +467,7 @@ TEST(ExplicitRkStepper, FsalCostsSixEvaluationsPerStepPlusTheFirst) {
   // Without h_initial_s, HINIT costs one more evaluation.
   OneStepSettings<4> s2 = s;
   s2.h_initial_s = 0;
-  ExplicitRkStepper<4> st2(s2);
+  ExplicitRkMethod<4> st2(s2);
   sys.calls = 0;
   st2.reset(0.0, Arenstorf::y0.data());
   ASSERT_EQ(st2.step(sys, 5.0), StepStatus::accepted);
@@ -476,11 +476,11 @@ TEST(ExplicitRkStepper, FsalCostsSixEvaluationsPerStepPlusTheFirst) {
   EXPECT_EQ(sys.calls, st2.counters().rhs_evaluations);
 }
 
-TEST(ExplicitRkStepper, ResetRecomputesTheFirstStageAndKeepsTheStep) {
+TEST(ExplicitRkMethod, ResetRecomputesTheFirstStageAndKeepsTheStep) {
   OneStepSettings<2> s;
   s.rtol = 1e-8;
   s.atol = {1e-8, 1e-8};
-  ExplicitRkStepper<2> st(s);
+  ExplicitRkMethod<2> st(s);
   Riccati sys;
   const auto y0 = Riccati::exact(0.0);
   st.reset(0.0, y0.data());
@@ -500,7 +500,7 @@ TEST(ExplicitRkStepper, ResetRecomputesTheFirstStageAndKeepsTheStep) {
   // recomputed at the new state (a stale FSAL stage would differ).
   OneStepSettings<2> s_fresh = s;
   s_fresh.h_initial_s = h_kept;
-  ExplicitRkStepper<2> fresh(s_fresh);
+  ExplicitRkMethod<2> fresh(s_fresh);
   fresh.reset(t_jump, y_jump.data());
   ASSERT_EQ(fresh.step(sys, 2.0), StepStatus::accepted);
   EXPECT_EQ(st.t(), fresh.t());
@@ -511,7 +511,7 @@ TEST(ExplicitRkStepper, ResetRecomputesTheFirstStageAndKeepsTheStep) {
             1 + 6 * (fresh.counters().accepted_steps + fresh.counters().rejected_steps));
 }
 
-TEST(ExplicitRkStepper, NonFiniteRightHandSideIsReported) {
+TEST(ExplicitRkMethod, NonFiniteRightHandSideIsReported) {
   // A model that breaks for good: every attempt is non-finite, the step fails after
   // max_rejections_per_step + 1 attempts with non_finite and leaves the state alone.
   struct Breaks {
@@ -524,7 +524,7 @@ TEST(ExplicitRkStepper, NonFiniteRightHandSideIsReported) {
   s.rtol = 1e-6;
   s.atol = {1e-6};
   s.max_rejections_per_step = 5;
-  ExplicitRkStepper<1> st(s);
+  ExplicitRkMethod<1> st(s);
   Breaks sys;
   const double y0 = 1.0;
   st.reset(0.0, &y0);
@@ -540,7 +540,7 @@ TEST(ExplicitRkStepper, NonFiniteRightHandSideIsReported) {
   EXPECT_EQ(st.counters().rhs_evaluations - evals, 6 * 6);  // the FSAL stage was still valid
 
   // A non-finite initial state: the first stage is not finite, no step size can help.
-  ExplicitRkStepper<1> st2(s);
+  ExplicitRkMethod<1> st2(s);
   sys.broken = false;
   const double y_nan = std::numeric_limits<double>::quiet_NaN();
   st2.reset(0.0, &y_nan);
@@ -549,7 +549,7 @@ TEST(ExplicitRkStepper, NonFiniteRightHandSideIsReported) {
   EXPECT_EQ(st2.counters().rhs_evaluations, 1);
 }
 
-TEST(ExplicitRkStepper, RecoversFromANonFiniteTrialState) {
+TEST(ExplicitRkMethod, RecoversFromANonFiniteTrialState) {
   // f is undefined outside |y| <= 2 (a model's domain); y' = -y from 1 with a first step of 5
   // puts the 4th stage at y = -15: that attempt is rejected with h / 5 and the run goes on.
   struct Domain {
@@ -561,7 +561,7 @@ TEST(ExplicitRkStepper, RecoversFromANonFiniteTrialState) {
   s.rtol = 1e-8;
   s.atol = {1e-8};
   s.h_initial_s = 5.0;
-  ExplicitRkStepper<1> st(s);
+  ExplicitRkMethod<1> st(s);
   Domain sys;
   const double y0 = 1.0;
   st.reset(0.0, &y0);
@@ -572,7 +572,7 @@ TEST(ExplicitRkStepper, RecoversFromANonFiniteTrialState) {
   EXPECT_NEAR(st.y()[0], std::exp(-3.0), 1e-8);  // measured 1.5e-9 (tolerance 1e-8)
 }
 
-TEST(ExplicitRkStepper, StepTooSmallAndTooManyRejections) {
+TEST(ExplicitRkMethod, StepTooSmallAndTooManyRejections) {
   // y' = y^2, y(0) = 1: blows up at t = 1, the step shrinks below h_min.
   struct BlowUp {
     void rhs(double, const double* y, double* out) const { out[0] = y[0] * y[0]; }
@@ -581,7 +581,7 @@ TEST(ExplicitRkStepper, StepTooSmallAndTooManyRejections) {
   s.rtol = 1e-8;
   s.atol = {1e-8};
   s.h_min_s = 1e-6;
-  ExplicitRkStepper<1> st(s);
+  ExplicitRkMethod<1> st(s);
   BlowUp sys;
   const double y0 = 1.0;
   st.reset(0.0, &y0);
@@ -598,21 +598,21 @@ TEST(ExplicitRkStepper, StepTooSmallAndTooManyRejections) {
   s2.atol = {1e-10};
   s2.h_initial_s = 0.9;
   s2.max_rejections_per_step = 1;
-  ExplicitRkStepper<1> st2(s2);
+  ExplicitRkMethod<1> st2(s2);
   st2.reset(0.0, &y0);
   EXPECT_EQ(st2.step(sys, 2.0), StepStatus::too_many_rejections);
   EXPECT_EQ(st2.t(), 0.0);
   EXPECT_EQ(st2.counters().rejected_steps, 2);
 }
 
-TEST(ExplicitRkStepper, StepsDoNotAllocate) {
+TEST(ExplicitRkMethod, StepsDoNotAllocate) {
 #ifndef AFSIM_COUNT_ALLOCATIONS
   GTEST_SKIP() << "operator new is not replaced under AddressSanitizer";
 #endif
   OneStepSettings<4> s;
   s.rtol = 1e-8;
   s.atol.fill(1e-8);
-  ExplicitRkStepper<4> st(s);
+  ExplicitRkMethod<4> st(s);
   Arenstorf sys;
   st.reset(0.0, Arenstorf::y0.data());
   std::array<double, 4> yd{};

@@ -45,7 +45,7 @@ class Ballistic final : public StepperProblem {
   static double integral_h(double t) { return h0 * t + v0 * t * t / 2 - g * t * t * t / 6; }
 };
 
-using BallStepper = OneStepStepper<RosenbrockStepper<2>, Ballistic, 2, 2, 1>;
+using BallStepper = OneStepStepper<RosenbrockMethod<2>, Ballistic, 2, 2, 1>;
 
 StepperSettings ball_settings() {
   StepperSettings s;

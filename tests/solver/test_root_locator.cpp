@@ -281,7 +281,7 @@ struct CrossingRun {
 };
 
 CrossingRun locate_cosine_zero(const OneStepSettings<2>& s) {
-  ExplicitRkStepper<2> st(s);
+  ExplicitRkMethod<2> st(s);
   Oscillator sys;
   const std::array<double, 2> y0 = {1.0, 0.0};
   st.reset(0.0, y0.data());

@@ -1,4 +1,4 @@
-// RosenbrockStepper (Rodas4, rosenbrock_method.hpp): observed orders of the solution, the
+// RosenbrockMethod (Rodas4, rosenbrock_method.hpp): observed orders of the solution, the
 // embedded solution and the dense output on a smooth non-autonomous problem with a known
 // solution; stiff problems (Prothero-Robinson, Van der Pol mu = 1000 against CVODES); a
 // linear system against its matrix exponential; t_limit, reset() and the failure statuses.
@@ -129,7 +129,7 @@ using NewtonMatrices = ::testing::Types<DenseLuNewtonMatrix<3>, EigenNewtonMatri
 TYPED_TEST_SUITE(RosenbrockSolvers, NewtonMatrices);
 
 template <class NewtonMatrix>
-using Stepper3 = RosenbrockStepper<3, Rodas4, NewtonMatrix>;
+using Stepper3 = RosenbrockMethod<3, Rodas4, NewtonMatrix>;
 
 // (a) Global error at t = 1 with fixed steps h = 0.05 / 2^k, k = 0..4.
 TYPED_TEST(RosenbrockSolvers, SolutionHasObservedOrderFour) {
@@ -160,12 +160,12 @@ struct SmoothProblemWithoutDfDt : SmoothProblem {
 };
 
 // The d_i h df/dt term matters: without it the method drops to first order.
-TEST(RosenbrockStepper, WithoutTheTimeDerivativeTheOrderDrops) {
+TEST(RosenbrockMethod, WithoutTheTimeDerivativeTheOrderDrops) {
   SmoothProblemWithoutDfDt sys;
   std::vector<double> hs, errs;
   for (int k = 0; k < 5; ++k) {
     const double h = 0.05 / std::pow(2.0, k);
-    RosenbrockStepper<3> st(fixed_step<3>(h));
+    RosenbrockMethod<3> st(fixed_step<3>(h));
     const auto y0 = SmoothProblem::exact(0.0);
     st.reset(0.0, y0.data());
     run_to(st, sys, 1.0);
@@ -179,9 +179,9 @@ TEST(RosenbrockStepper, WithoutTheTimeDerivativeTheOrderDrops) {
 
 /// One fixed step of size h from the exact solution at t0.
 template <class NewtonMatrix, class Method = Rodas4>
-RosenbrockStepper<3, Method, NewtonMatrix> one_step_from_exact(double t0, double h) {
+RosenbrockMethod<3, Method, NewtonMatrix> one_step_from_exact(double t0, double h) {
   SmoothProblem sys;
-  RosenbrockStepper<3, Method, NewtonMatrix> st(fixed_step<3>(h));
+  RosenbrockMethod<3, Method, NewtonMatrix> st(fixed_step<3>(h));
   const auto y0 = SmoothProblem::exact(t0);
   st.reset(t0, y0.data());
   EXPECT_EQ(st.step(sys, t0 + h), StepStatus::accepted);
@@ -267,12 +267,12 @@ struct ProtheroRobinson {
 // 7.99, 8.00), and here the U_5 terms of the interpolant (D_25, D_35) are not small as they
 // are on non-stiff problems, so its value pins them: D_25 or D_35 off by 1% moves the error at
 // h = 0.1 to 1.353e-5 or 1.347e-5 (measured with the coefficient changed).
-TEST(RosenbrockStepper, DenseOutputOnAStiffComponentIsOrderTwo) {
+TEST(RosenbrockMethod, DenseOutputOnAStiffComponentIsOrderTwo) {
   std::vector<double> hs, errs;
   for (int k = 0; k < 4; ++k) {
     const double h = 0.4 / std::pow(2.0, k);
     ProtheroRobinson sys;
-    RosenbrockStepper<1> st(fixed_step<1>(h));
+    RosenbrockMethod<1> st(fixed_step<1>(h));
     const double y0 = 0;
     st.reset(0.0, &y0);
     double worst = 0;
@@ -292,9 +292,9 @@ TEST(RosenbrockStepper, DenseOutputOnAStiffComponentIsOrderTwo) {
   EXPECT_NEAR(errs[2], 1.329e-5, 0.005 * 1.329e-5);
 }
 
-TEST(RosenbrockStepper, ProtheroRobinsonIsSolvedToTheToleranceInFewSteps) {
+TEST(RosenbrockMethod, ProtheroRobinsonIsSolvedToTheToleranceInFewSteps) {
   ProtheroRobinson sys;
-  RosenbrockStepper<1> st(tolerances<1>(1e-6, 1e-6));
+  RosenbrockMethod<1> st(tolerances<1>(1e-6, 1e-6));
   const double y0 = 0;
   st.reset(0.0, &y0);
   double worst = 0;
@@ -330,7 +330,7 @@ struct VanDerPol {
 template <class Method = Rodas4>
 std::array<double, 2> van_der_pol_rosenbrock(double tol, double t_end, OneStepCounters* counters) {
   VanDerPol sys;
-  RosenbrockStepper<2, Method> st(tolerances<2>(tol, tol));
+  RosenbrockMethod<2, Method> st(tolerances<2>(tol, tol));
   const std::array<double, 2> y0 = {2.0, 0.0};
   st.reset(0.0, y0.data());
   while (st.t() < t_end) {
@@ -385,7 +385,7 @@ std::array<double, 2> van_der_pol_cvodes(double tol, double t_end) {
   return out;
 }
 
-TEST(RosenbrockStepper, StiffVanDerPolMatchesTightReferencesOfItselfAndCvodes) {
+TEST(RosenbrockMethod, StiffVanDerPolMatchesTightReferencesOfItselfAndCvodes) {
   const double t_end = 2000;
   OneStepCounters c{};
   const auto y = van_der_pol_rosenbrock(1e-6, t_end, &c);
@@ -406,12 +406,12 @@ struct RecordedRejections final : RejectionObserver {
   void rejected(const RejectedAttempt& a) override { seen.push_back(a); }
 };
 
-TEST(RosenbrockStepper, ReportsEveryRejectedAttemptToItsObserver) {
+TEST(RosenbrockMethod, ReportsEveryRejectedAttemptToItsObserver) {
   VanDerPol sys;
   RecordedRejections observer;
   OneStepSettings<2> settings = tolerances<2>(1e-6, 1e-6);
   settings.rejection_observer = &observer;
-  RosenbrockStepper<2> st(settings);
+  RosenbrockMethod<2> st(settings);
   const std::array<double, 2> y0 = {2.0, 0.0};
   st.reset(0.0, y0.data());
   const double t_restart = 1000.0, t_end = 2000.0;
@@ -469,10 +469,10 @@ struct LinearSystem {
   void time_derivative(double, const double*, double* out) const { std::fill(out, out + 3, 0.0); }
 };
 
-TEST(RosenbrockStepper, LinearSystemFollowsItsMatrixExponential) {
+TEST(RosenbrockMethod, LinearSystemFollowsItsMatrixExponential) {
   LinearSystem sys;
   const std::array<double, 3> y0 = {1.0, -2.0, 0.5};
-  RosenbrockStepper<3> st(tolerances<3>(1e-8, 1e-10));
+  RosenbrockMethod<3> st(tolerances<3>(1e-8, 1e-10));
   st.reset(0.0, y0.data());
   double worst = 0;
   while (st.t() < 3.0) {
@@ -486,7 +486,7 @@ TEST(RosenbrockStepper, LinearSystemFollowsItsMatrixExponential) {
 
 // L-stability: one step of y' = lambda y with h lambda = z damps the mode, R(z) -> 0 like
 // c / z.
-TEST(RosenbrockStepper, HugeStepsDampAStiffModeLikeOneOverZ) {
+TEST(RosenbrockMethod, HugeStepsDampAStiffModeLikeOneOverZ) {
   struct Decay {
     double lambda;
     void rhs(double, const double* y, double* out) const { out[0] = lambda * y[0]; }
@@ -496,7 +496,7 @@ TEST(RosenbrockStepper, HugeStepsDampAStiffModeLikeOneOverZ) {
   std::vector<double> zr;
   for (double z : {-1e4, -1e6, -1e8}) {
     Decay sys{z};
-    RosenbrockStepper<1> st(fixed_step<1>(1.0));
+    RosenbrockMethod<1> st(fixed_step<1>(1.0));
     const double y0 = 1;
     st.reset(0.0, &y0);
     ASSERT_EQ(st.step(sys, 1.0), StepStatus::accepted);
@@ -509,9 +509,9 @@ TEST(RosenbrockStepper, HugeStepsDampAStiffModeLikeOneOverZ) {
 
 // (g) Steps never pass t_limit and end exactly on it; a step truncated by t_limit does not
 // shrink the proposal; reset() keeps the proposal and the next step uses it.
-TEST(RosenbrockStepper, StepsEndExactlyAtTLimitAndResetKeepsTheProposedStep) {
+TEST(RosenbrockMethod, StepsEndExactlyAtTLimitAndResetKeepsTheProposedStep) {
   SmoothProblem sys;
-  RosenbrockStepper<3> st(tolerances<3>(1e-8, 1e-8));
+  RosenbrockMethod<3> st(tolerances<3>(1e-8, 1e-8));
   const auto y0 = SmoothProblem::exact(0.0);
   st.reset(0.0, y0.data());
   std::array<double, 3> yd{};
@@ -547,9 +547,9 @@ TEST(RosenbrockStepper, StepsEndExactlyAtTLimitAndResetKeepsTheProposedStep) {
 
 // Work counters of one step without rejection: 1 + 5 f evaluations (f at the start and at
 // stages 2..6), one Jacobian, one LU; a first step without h_initial_s adds one f (HINIT).
-TEST(RosenbrockStepper, CountsTheWorkOfAStep) {
+TEST(RosenbrockMethod, CountsTheWorkOfAStep) {
   SmoothProblem sys;
-  RosenbrockStepper<3> st(fixed_step<3>(0.01));
+  RosenbrockMethod<3> st(fixed_step<3>(0.01));
   const auto y0 = SmoothProblem::exact(0.0);
   st.reset(0.0, y0.data());
   ASSERT_EQ(st.step(sys, 1.0), StepStatus::accepted);
@@ -560,7 +560,7 @@ TEST(RosenbrockStepper, CountsTheWorkOfAStep) {
   EXPECT_EQ(c.rhs_evaluations, 12);
   EXPECT_EQ(c.jacobian_evaluations, 2);
   EXPECT_EQ(c.lu_decompositions, 2);
-  RosenbrockStepper<3> estimated(tolerances<3>(1e-6, 1e-6));
+  RosenbrockMethod<3> estimated(tolerances<3>(1e-6, 1e-6));
   estimated.reset(0.0, y0.data());
   ASSERT_EQ(estimated.step(sys, 1.0), StepStatus::accepted);
   const OneStepCounters& e = estimated.counters();
@@ -659,7 +659,7 @@ void expect_singular_matrix() {
   } sys;
   auto s = tolerances<5>(1e-6, 1e-6);
   s.h_initial_s = 0.25;
-  RosenbrockStepper<5, Rodas4, NewtonMatrix> st(s);
+  RosenbrockMethod<5, Rodas4, NewtonMatrix> st(s);
   const std::array<double, 5> y0 = {1, 1, 1, 1, 1};
   st.reset(0.0, y0.data());
   EXPECT_EQ(st.step(sys, 1.0), StepStatus::singular_matrix);
@@ -667,7 +667,7 @@ void expect_singular_matrix() {
   EXPECT_EQ(st.t(), 0.0);
 }
 
-TEST(RosenbrockStepper, ReturnsSingularMatrix) {
+TEST(RosenbrockMethod, ReturnsSingularMatrix) {
   expect_singular_matrix<DenseLuNewtonMatrix<5>>();
   expect_singular_matrix<EigenNewtonMatrix<5>>();
 }
@@ -679,7 +679,7 @@ TEST(Rodas5P, SolutionHasObservedOrderFive) {
   std::vector<double> hs, errs;
   for (int k = 0; k < 5; ++k) {
     const double h = 0.05 / std::pow(2.0, k);
-    RosenbrockStepper<3, Rodas5P> st(fixed_step<3>(h));
+    RosenbrockMethod<3, Rodas5P> st(fixed_step<3>(h));
     const auto y0 = SmoothProblem::exact(0.0);
     st.reset(0.0, y0.data());
     run_to(st, sys, 1.0);
@@ -731,7 +731,7 @@ TEST(Rodas5P, StiffProtheroRobinsonKeepsItsOrder) {
   for (int k = 0; k < 4; ++k) {
     const double h = 0.4 / std::pow(2.0, k);
     ProtheroRobinson sys;
-    RosenbrockStepper<1, Rodas5P> st(fixed_step<1>(h));
+    RosenbrockMethod<1, Rodas5P> st(fixed_step<1>(h));
     const double y0 = 0;
     st.reset(0.0, &y0);
     double worst_y = 0, worst_dense = 0;
@@ -755,7 +755,7 @@ TEST(Rodas5P, StiffProtheroRobinsonKeepsItsOrder) {
   EXPECT_NEAR(fitted_order(hs, dense_err), 4.0, 0.2);
 
   ProtheroRobinson sys;
-  RosenbrockStepper<1, Rodas5P> st(tolerances<1>(1e-6, 1e-6));
+  RosenbrockMethod<1, Rodas5P> st(tolerances<1>(1e-6, 1e-6));
   const double y0 = 0;
   st.reset(0.0, &y0);
   double worst = 0;
@@ -804,7 +804,7 @@ void expect_no_allocation_while_stepping() {
       out[0] = std::cos(t);
     }
   } sys;
-  RosenbrockStepper<N, Rodas4, NewtonMatrix> st(tolerances<N>(1e-6, 1e-8));
+  RosenbrockMethod<N, Rodas4, NewtonMatrix> st(tolerances<N>(1e-6, 1e-8));
   std::array<double, N> y0{};
   y0.fill(1.0);
   st.reset(0.0, y0.data());
@@ -820,7 +820,7 @@ void expect_no_allocation_while_stepping() {
   EXPECT_EQ(testing_support::allocation_count() - before, 0);
 }
 
-TEST(RosenbrockStepper, StepDoesNotAllocate) {
+TEST(RosenbrockMethod, StepDoesNotAllocate) {
 #ifndef AFSIM_COUNT_ALLOCATIONS
   GTEST_SKIP() << "operator new is not replaced under AddressSanitizer";
 #endif

@@ -56,14 +56,14 @@ std::unique_ptr<Stepper> make_stepper(const Parameters& p, const StepperSettings
       break;
     case SolverMethod::rodas4:
       return std::make_unique<
-          HeartOneStepStepper<RosenbrockStepper<kStateCount, Rodas4, HeartNewtonMatrix>>>(
+          HeartOneStepStepper<RosenbrockMethod<kStateCount, Rodas4, HeartNewtonMatrix>>>(
           problem, s, 0.0, y0.data(), "Rodas4 (Hairer & Wanner), analytic Jacobian, sparse LU");
     case SolverMethod::rodas5p:
       return std::make_unique<
-          HeartOneStepStepper<RosenbrockStepper<kStateCount, Rodas5P, HeartNewtonMatrix>>>(
+          HeartOneStepStepper<RosenbrockMethod<kStateCount, Rodas5P, HeartNewtonMatrix>>>(
           problem, s, 0.0, y0.data(), "Rodas5P (Steinebach 2023), analytic Jacobian, sparse LU");
     case SolverMethod::dopri5:
-      return std::make_unique<HeartOneStepStepper<ExplicitRkStepper<kStateCount>>>(
+      return std::make_unique<HeartOneStepStepper<ExplicitRkMethod<kStateCount>>>(
           problem, s, 0.0, y0.data(), "Dormand-Prince 5(4), FSAL, PI control");
   }
   return std::make_unique<CvodesStepper>(problem, s, 0.0, y0.data());

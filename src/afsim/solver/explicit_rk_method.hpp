@@ -48,7 +48,7 @@
 //   - an attempt whose stages or new state are not finite (f overflowed or is undefined at a
 //     trial state of a too-long step) is rejected with the largest reduction, h / 5; when the
 //     rejections of one step exceed max_rejections_per_step, the step fails with non_finite if
-//     the last attempt was not finite, else too_many_rejections (as RosenbrockStepper). A
+//     the last attempt was not finite, else too_many_rejections (as RosenbrockMethod). A
 //     non-finite f at the state itself fails at once. A failed step leaves t() and y() alone;
 //   - the rejected-step counter counts every rejection (dopri5.f skips those before the first
 //     accepted step).
@@ -143,13 +143,13 @@ struct Tsitouras5Tableau {
 };
 
 template <std::size_t N, class Tableau = DormandPrince5Tableau>
-class ExplicitRkStepper;
+class ExplicitRkMethod;
 
 template <std::size_t N>
-using Tsitouras5Stepper = ExplicitRkStepper<N, Tsitouras5Tableau>;
+using Tsitouras5Stepper = ExplicitRkMethod<N, Tsitouras5Tableau>;
 
 template <std::size_t N, class Tableau>
-class ExplicitRkStepper {
+class ExplicitRkMethod {
   static_assert(Tableau::c[5] == 1.0 && Tableau::c[6] == 1.0,
                 "FSAL and the stiffness estimate need stages 6 and 7 at t + h");
 
@@ -160,7 +160,7 @@ class ExplicitRkStepper {
   static constexpr double kFacMax = 10.0;  ///< fac2: h_new / h <= 10
   static constexpr double kBeta = 0.04;    ///< Lund stabilisation exponent
 
-  explicit ExplicitRkStepper(const OneStepSettings<N>& settings) : settings_(settings) {}
+  explicit ExplicitRkMethod(const OneStepSettings<N>& settings) : settings_(settings) {}
 
   /// Start (or restart after an event) at (t, y): f is recomputed at the next step, the PI
   /// history is cleared, the proposed step size (if any) is kept.

@@ -1,12 +1,15 @@
 #pragma once
 // What every one-step method of solver/ has in common (Rosenbrock, explicit Runge-Kutta):
 // the system it integrates, its settings, its work counters, the error norm and the outcome
-// of a step. A stepper knows nothing of valves, beats or observers: it advances y' = f(t, y)
+// of a step. A method knows nothing of valves, beats or observers: it advances y' = f(t, y)
 // one accepted step at a time, offers a dense output on that step, and can be restarted from
-// a new state (after an event changed the system) keeping its proposed step size.
+// a new state (after an event changed the system) keeping its proposed step size. Naming: a
+// *Method (RosenbrockMethod, ExplicitRkMethod) is one of these; a Stepper (stepper.hpp) is the
+// seam the simulation drives, and OneStepStepper (one_step_stepper.hpp) makes a Stepper of a
+// method by adding event location and integrals.
 //
-// Stepper shape (each method implements it; N is the state count, fixed at compile time):
-//   explicit Stepper(const OneStepSettings<N>&);
+// Method shape (the concept OneStepMethod below; N is the state count, fixed at compile time):
+//   explicit Method(const OneStepSettings<N>&);
 //   void reset(double t, const double* y);        // start or restart here; no history is kept
 //                                                 // (a one-step method needs none); keeps the
 //                                                 // proposed step size if one exists
@@ -77,6 +80,21 @@ enum class StepStatus : std::uint8_t {
   too_many_rejections,
   non_finite,       ///< f, the Jacobian or the new state was not finite
   singular_matrix,  ///< Rosenbrock: I / (gamma h) - J could not be factored
+};
+
+/// A one-step method of N states over the system Sys (the shape at the top of the file).
+template <class M, class Sys, std::size_t N>
+concept OneStepMethod = std::constructible_from < M,
+        const OneStepSettings<N>
+& > &&requires(M& m, const M& cm, Sys& sys, double t, const double* y, double* out) {
+  {m.reset(t, y)};
+  { m.step(sys, t) } -> std::same_as<StepStatus>;
+  { cm.t() } -> std::convertible_to<double>;
+  { cm.t_previous() } -> std::convertible_to<double>;
+  { cm.y() } -> std::convertible_to<const double*>;
+  {cm.dense(t, out)};
+  { cm.proposed_step() } -> std::convertible_to<double>;
+  { cm.counters() } -> std::convertible_to<const OneStepCounters&>;
 };
 
 /// Weighted RMS norm of an error estimate, Hairer's sk_i = atol_i + rtol max(|y0_i|, |y1_i|).

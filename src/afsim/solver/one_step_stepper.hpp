@@ -33,6 +33,7 @@
 namespace afsim {
 
 template <class Method, class Problem, std::size_t N, std::size_t M, std::size_t Q>
+requires OneStepMethod<Method, Problem, N>
 class OneStepStepper final : public Stepper {
  public:
   OneStepStepper(Problem& problem, const StepperSettings& settings, double t0_s, const double* y0,
