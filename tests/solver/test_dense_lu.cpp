@@ -163,7 +163,7 @@ TEST(FixedSizeLinearSolver, MatchesSundialsDenseSolver) {
   ASSERT_EQ(SUNContext_Create(nullptr, &ctx), 0);
   N_Vector b = N_VNew_Serial(N, ctx), x1 = N_VClone(b), x2 = N_VClone(b);
   SUNMatrix A1 = SUNDenseMatrix(N, N, ctx), A2 = SUNDenseMatrix(N, N, ctx);
-  SUNLinearSolver ours = make_fixed_size_linear_solver(ctx);
+  SUNLinearSolver ours = make_fixed_size_linear_solver(ctx, kStateCount);
   SUNLinearSolver theirs = SUNLinSol_Dense(b, A2, ctx);
   ASSERT_NE(ours, nullptr);
   std::mt19937_64 rng(11);
@@ -193,6 +193,9 @@ TEST(FixedSizeLinearSolver, MatchesSundialsDenseSolver) {
   N_VDestroy(b);
   N_VDestroy(x1);
   N_VDestroy(x2);
+  // Sizes without a compiled solver: none (the caller takes SUNLinSol_Dense).
+  EXPECT_EQ(make_fixed_size_linear_solver(ctx, 0), nullptr);
+  EXPECT_EQ(make_fixed_size_linear_solver(ctx, kMaxFixedLinearSolverSize + 1), nullptr);
   SUNContext_Free(&ctx);
 }
 

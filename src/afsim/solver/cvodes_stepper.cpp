@@ -131,7 +131,9 @@ CvodesStepper::CvodesStepper(StepperProblem& problem, const StepperSettings& set
   if (flag == CV_SUCCESS) flag = CVodeSVtolerances(c.mem, settings.rtol, c.atol);
   if (flag == CV_SUCCESS) flag = CVodeSetUserData(c.mem, this);
   c.A = SUNDenseMatrix(n, n, c.ctx);
-  c.LS = make_fixed_size_linear_solver(c.ctx);
+  // DenseLu of the problem's size where one is compiled in, else SUNDIALS' dense solver.
+  c.LS = make_fixed_size_linear_solver(c.ctx, problem.state_count());
+  if (!c.LS) c.LS = SUNLinSol_Dense(c.y, c.A, c.ctx);
   if (!c.LS) throw SolverError("cannot create the linear solver");
   if (flag == CV_SUCCESS) flag = CVodeSetLinearSolver(c.mem, c.LS, c.A);
   if (flag == CV_SUCCESS && settings.analytic_jacobian)

@@ -5,88 +5,109 @@
 
 #include <algorithm>
 #include <new>
+#include <utility>
 
-#include "afsim/model/circulation.hpp"
 #include "afsim/solver/dense_lu.hpp"
 
 namespace afsim {
 
 namespace {
 
-using Lu = DenseLu<kStateCount>;
-
+template <std::size_t N>
 struct Content {
-  Lu lu;
+  DenseLu<N> lu;
   sunindextype last_flag = 0;
 };
 
-Content& content(SUNLinearSolver S) { return *static_cast<Content*>(S->content); }
+template <std::size_t N>
+Content<N>& content(SUNLinearSolver S) {
+  return *static_cast<Content<N>*>(S->content);
+}
 
 SUNLinearSolver_Type get_type(SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; }
 SUNLinearSolver_ID get_id(SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; }
+template <std::size_t N>
 int initialize(SUNLinearSolver S) {
-  content(S).last_flag = 0;
+  content<N>(S).last_flag = 0;
   return SUNLS_SUCCESS;
 }
 
+template <std::size_t N>
 bool right_size(SUNMatrix A) {
   return SUNMatGetID(A) == SUNMATRIX_DENSE &&
-         SUNDenseMatrix_Rows(A) == static_cast<sunindextype>(kStateCount) &&
-         SUNDenseMatrix_Columns(A) == static_cast<sunindextype>(kStateCount);
+         SUNDenseMatrix_Rows(A) == static_cast<sunindextype>(N) &&
+         SUNDenseMatrix_Columns(A) == static_cast<sunindextype>(N);
 }
 
+template <std::size_t N>
 int setup(SUNLinearSolver S, SUNMatrix A) {
-  Content& c = content(S);
-  if (!right_size(A)) return c.last_flag = SUNLS_ILL_INPUT, SUNLS_ILL_INPUT;
+  Content<N>& c = content<N>(S);
+  if (!right_size<N>(A)) return c.last_flag = SUNLS_ILL_INPUT, SUNLS_ILL_INPUT;
   c.last_flag = static_cast<sunindextype>(c.lu.factor(SUNDenseMatrix_Data(A)));
   // A zero pivot is recoverable: CVODE retries with a smaller step.
   return c.last_flag == 0 ? SUNLS_SUCCESS : SUNLS_LUFACT_FAIL;
 }
 
+template <std::size_t N>
 int solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, realtype) {
-  Content& c = content(S);
+  Content<N>& c = content<N>(S);
   double* xd = N_VGetArrayPointer(x);
   const double* bd = N_VGetArrayPointer(b);
-  if (xd != bd) std::copy(bd, bd + kStateCount, xd);
+  if (xd != bd) std::copy(bd, bd + N, xd);
   c.lu.solve(SUNDenseMatrix_Data(A), xd);
   c.last_flag = 0;
   return SUNLS_SUCCESS;
 }
 
-sunindextype last_flag(SUNLinearSolver S) { return content(S).last_flag; }
+template <std::size_t N>
+sunindextype last_flag(SUNLinearSolver S) {
+  return content<N>(S).last_flag;
+}
 
+template <std::size_t N>
 int space(SUNLinearSolver, long* lenrw, long* leniw) {
   *lenrw = 0;
-  *leniw = static_cast<long>(kStateCount);
+  *leniw = static_cast<long>(N);
   return SUNLS_SUCCESS;
 }
 
+template <std::size_t N>
 int free_solver(SUNLinearSolver S) {
   if (!S) return SUNLS_SUCCESS;
-  delete static_cast<Content*>(S->content);
+  delete static_cast<Content<N>*>(S->content);
   S->content = nullptr;
   SUNLinSolFreeEmpty(S);
   return SUNLS_SUCCESS;
 }
 
-}  // namespace
-
-SUNLinearSolver make_fixed_size_linear_solver(SUNContext ctx) {
+template <std::size_t N>
+SUNLinearSolver make_solver(SUNContext ctx) {
   SUNLinearSolver S = SUNLinSolNewEmpty(ctx);
   if (!S) return nullptr;
-  S->content = new (std::nothrow) Content{};
+  S->content = new (std::nothrow) Content<N>{};
   if (!S->content) {
     SUNLinSolFreeEmpty(S);
     return nullptr;
   }
   S->ops->gettype = get_type;
   S->ops->getid = get_id;
-  S->ops->initialize = initialize;
-  S->ops->setup = setup;
-  S->ops->solve = solve;
-  S->ops->lastflag = last_flag;
-  S->ops->space = space;
-  S->ops->free = free_solver;
+  S->ops->initialize = initialize<N>;
+  S->ops->setup = setup<N>;
+  S->ops->solve = solve<N>;
+  S->ops->lastflag = last_flag<N>;
+  S->ops->space = space<N>;
+  S->ops->free = free_solver<N>;
+  return S;
+}
+
+}  // namespace
+
+SUNLinearSolver make_fixed_size_linear_solver(SUNContext ctx, std::size_t n) {
+  SUNLinearSolver S = nullptr;
+  [&]<std::size_t... I>(std::index_sequence<I...>) {
+    ((n == I + 1 ? (S = make_solver<I + 1>(ctx), 0) : 0), ...);
+  }
+  (std::make_index_sequence<kMaxFixedLinearSolverSize>{});
   return S;
 }
 
