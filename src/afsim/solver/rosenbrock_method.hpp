@@ -38,28 +38,19 @@
 // First step: settings.h_initial_s, else Hairer's starting step estimate (HINIT of dopri5.f,
 // Hairer, Norsett & Wanner, Solving ODE I, Sec. II.4), which costs one extra f evaluation.
 //
-// Linear algebra: fixed size, no heap. NewtonMatrix is StaticSparseNewtonMatrix<N, Pattern>
-// for a system whose Jacobian pattern is known when compiling (the circulation's,
-// model/jacobian_pattern.hpp: static_sparse_newton_matrix.hpp, the same elimination as
-// SparseNewtonMatrix's expanded into straight-line code; 267 ns CPU for the form + factor +
-// 6 solves below, against 601 ns for SparseNewtonMatrix in the same run, 2026-12-25,
-// build/bench/bench_linear_algebra --benchmark_repetitions=5
-// --benchmark_report_aggregates_only=true, load ~3.5), SparseNewtonMatrix<N> (the default
-// for 8 <= N <= 64: sparse_newton_matrix.hpp, the analysed sparsity pattern in an order with
-// short dependency chains, static pivots, a growth check and DenseLu as the fallback),
-// DenseLuNewtonMatrix<N> (the project's DenseLu<N>, partial pivoting on the matrix's
-// structure) or EigenNewtonMatrix<N> (Eigen::PartialPivLU). Measured at N = 22, forming
-// I / (gamma h) - J, factoring it and solving 6 times (one Rodas4 step attempt), CPU time,
-// Release, GCC 12, shared 2-core machine (load ~1.1), median of 5:
-//   on the circulation's Jacobian at mid-systole (40 of 484 entries non-zero),
-//   gamma h = 0.25e-3 s (build-rodas/bench/bench_linear_algebra --benchmark_repetitions=5
-//   --benchmark_report_aggregates_only=true):
-//     SparseNewtonMatrix<22>    613 ns  (factor 218 ns, one solve 111 ns)
-//     DenseLuNewtonMatrix<22>  1026 ns  (factor 390 ns, one solve 163 ns)
-//     EigenNewtonMatrix<22>    4205 ns  (factor 3413 ns, one solve 400 ns)
-//   over 2619 (J, 1 / (gamma h)) of a 75 bpm rodas4 run (every 20th factorisation), min of
-//   40 passes: SparseNewtonMatrix 731 ns (factor 262 ns), DenseLuNewtonMatrix 1218 ns
-//   (factor 429 ns); no factorisation fell back to partial pivoting.
+// Linear algebra: fixed size, no heap. NewtonMatrix is one of
+//   StaticSparseNewtonMatrix<N, Pattern>  a Jacobian pattern known when compiling (the
+//       circulation's, model/jacobian_pattern.hpp): the elimination of SparseNewtonMatrix
+//       expanded into straight-line code (static_sparse_newton_matrix.hpp);
+//   SparseNewtonMatrix<N>  the default for 8 <= N <= 64: the pattern analysed at run time, an
+//       order with short dependency chains, static pivots, a growth check and DenseLu as the
+//       fallback (sparse_newton_matrix.hpp);
+//   DenseLuNewtonMatrix<N>, EigenNewtonMatrix<N>  partial pivoting (dense_newton_matrix.hpp).
+// Form + factor + 6 solves (one Rodas4 attempt) on the circulation's Jacobian at mid-systole
+// (40 of 484 entries non-zero), gamma h = 0.25e-3 s, CPU time, median of 5, one run
+// (2026-12-25, GCC 12 -O3, shared 2-core machine, load ~3.5; build/bench/bench_linear_algebra
+// --benchmark_repetitions=5 --benchmark_report_aggregates_only=true): static sparse 267 ns,
+// sparse 601 ns, DenseLu 959 ns, Eigen 3920 ns. BENCHMARKS.md has the whole-run effect.
 // Tableau: the Method template argument, Rodas4 (default) or Rodas5P (Steinebach 2023; 8
 // stages, order 5(4), dense output of order 4 (3 on a stiff Prothero-Robinson component,
 // where Rodas4's drops to 2), see struct Rodas5P); any stiffly accurate tableau of this form
