@@ -8,6 +8,8 @@
 #include <string_view>
 #include <system_error>
 
+#include "afsim/model/number_text.hpp"
+
 namespace afsim {
 namespace {
 
@@ -64,7 +66,7 @@ std::vector<std::vector<double>> read_csv_columns(
                                  names[c]);
       const std::string_view cell = cells[index[c]];
       double v = 0;
-      const auto [ptr, ec] = std::from_chars(cell.data(), cell.data() + cell.size(), v);
+      const auto [ptr, ec] = parse_double(cell.data(), cell.data() + cell.size(), v);
       if (ec != std::errc() || ptr != cell.data() + cell.size())
         throw std::runtime_error(label + " line " + std::to_string(line_no) + ": bad " + names[c] +
                                  " value '" + std::string(cell) + "'");

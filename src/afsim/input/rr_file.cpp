@@ -14,6 +14,7 @@
 #include <system_error>
 
 #include "afsim/analysis/running_stats.hpp"
+#include "afsim/model/number_text.hpp"
 
 namespace afsim {
 
@@ -110,7 +111,7 @@ class Parser {
   /// The number of `field`, or an error naming it (`what` prefixes the message).
   double number(std::string_view field, const std::string& what) const {
     double v = 0;
-    const auto [end, ec] = std::from_chars(field.data(), field.data() + field.size(), v);
+    const auto [end, ec] = parse_double(field.data(), field.data() + field.size(), v);
     if (field.empty() || end != field.data() + field.size() ||
         (ec != std::errc() && ec != std::errc::result_out_of_range))
       fail(what + "'" + shown(field) + "' is not a number");

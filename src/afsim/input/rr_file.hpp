@@ -21,10 +21,11 @@
 //     exactly once; every following line has as many fields, and the intervals are the NAME
 //     column.
 //
-// Values are decimal numbers (std::from_chars: 0.812, 812, 8.12e-1) in format.unit. A value is
-// plausible if it lies in [kMinPlausibleRr_s, kMaxPlausibleRr_s] in s (200-3000 in ms); a file
-// is never rescaled by guessing its unit: an implausible value is an error, and the message
-// says when the value is plausible in the other unit ("it looks like milliseconds").
+// Values are decimal numbers (parse_double, model/number_text.hpp: 0.812, 812, 8.12e-1) in
+// format.unit. A value is plausible if it lies in [kMinPlausibleRr_s, kMaxPlausibleRr_s] in s
+// (200-3000 in ms); a file is never rescaled by guessing its unit: an implausible value is an
+// error, and the message says when the value is plausible in the other unit ("it looks like
+// milliseconds").
 //
 // Every error is an RrFileError "SOURCE:LINE: what is wrong" (one line; characters of the file
 // that are not printable ASCII are shown as \xHH, long fields are shortened).

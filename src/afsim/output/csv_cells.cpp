@@ -5,6 +5,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "afsim/model/number_text.hpp"
+
 namespace afsim::csv {
 
 std::vector<std::string> split_cells(const std::string& line) {
@@ -45,7 +47,7 @@ double parse_number(const std::string& s, const std::string& where) {
   const char* b = s.data();
   const char* e = s.data() + s.size();
   while (b < e && *b == ' ') ++b;
-  const auto [p, ec] = std::from_chars(b, e, v);
+  const auto [p, ec] = parse_double(b, e, v);
   if (ec != std::errc() || p != e)
     throw std::runtime_error(where + ": '" + s + "' is not a number");
   return v;

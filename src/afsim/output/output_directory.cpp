@@ -15,6 +15,7 @@
 #include <system_error>
 #include <vector>
 
+#include "afsim/model/number_text.hpp"
 #include "afsim/output/atomic_file.hpp"
 
 namespace afsim {
@@ -65,7 +66,7 @@ bool is_rate_directory(const fs::path& entry) {
   if (!name.starts_with("hr_") || name.size() == 3) return false;
   double rate = 0;
   const char* end = name.data() + name.size();
-  const auto [ptr, ec] = std::from_chars(name.data() + 3, end, rate);
+  const auto [ptr, ec] = parse_double(name.data() + 3, end, rate);
   std::error_code fs_ec;
   return ec == std::errc{} && ptr == end && fs::is_directory(entry, fs_ec);
 }

@@ -1,7 +1,10 @@
 #include "afsim/simulation/run.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <memory>
+#include <stdexcept>
 #include <vector>
 
 #include "afsim/rhythm/beat_schedule.hpp"
@@ -24,80 +27,98 @@ double relative_change(const State& a, const State& b, const StateScales& scales
 }
 }  // namespace
 
-RunSummary run_simulation(const Parameters& p, const RunOptions& opt) {
-  const auto wall0 = std::chrono::steady_clock::now();
-  BeatSchedule schedule(p, make_rr_generator(p.rhythm, p.simulation.seed, opt.stream_id));
-  HeartIntegrator integ(p, opt.stepper_factory);
+struct SimulationRun::Impl {
+  Impl(const Parameters& p_, const RunOptions& opt_)
+      : wall0(std::chrono::steady_clock::now()),
+        p(p_),
+        opt(opt_),
+        schedule(p, make_rr_generator(p.rhythm, p.simulation.seed, opt.stream_id)),
+        integ(p, opt.stepper_factory),
+        total(p.simulation.transient_beats + p.simulation.beats),
+        previous_onset(integ.state()) {
+    out.transient_beats = p.simulation.transient_beats;
+    out.stream_id = opt.stream_id;
+    out.beats = p.simulation.beats;
+    out.volume_initial_ml = integ.circulation().total_volume_ml(integ.state().data());
+    if (opt.on_simulated_beat) opt.on_simulated_beat(0, out.volume_initial_ml);
+  }
 
+  void advance();
+  void collect(const BeatMeasurements& m);
+  RunSummary summary() const;
+
+  std::chrono::steady_clock::time_point wall0;
+  Parameters p;
+  RunOptions opt;
+  BeatSchedule schedule;
+  HeartIntegrator integ;
   RunSummary out;
-  out.transient_beats = p.simulation.transient_beats;
-  out.stream_id = opt.stream_id;
-  out.beats = p.simulation.beats;
-  out.volume_initial_ml = integ.circulation().total_volume_ml(integ.state().data());
-  if (opt.on_simulated_beat) opt.on_simulated_beat(0, out.volume_initial_ml);
-
-  const std::int64_t total = p.simulation.transient_beats + p.simulation.beats;
+  std::int64_t total;
   std::array<RunningStats, kIndexCount> per_beat;
   std::array<TimeWeightedStats, kSignalCount> temporal;
   RunningStats rr;
   std::vector<BeatMeasurements> done;
   std::int64_t started = 0, completed = 0;
   std::int64_t without_end_systole = 0, without_end_diastole = 0;
-  State previous_onset = integ.state();
-  const double V0_lv = p.heart.lv.V0_ml;
+  State previous_onset;
+};
 
-  while (completed < total) {
-    if (opt.cancel && opt.cancel->load(std::memory_order_relaxed)) throw Interrupted();
-    done.clear();
-    // A beat is complete once the next ejection began, so the last collected beat may need
-    // one or two more beats to be simulated (not collected).
-    if (started < total + kExtraBeats) {
-      const Beat beat = schedule.next();
-      const bool tracing = opt.trace && started >= p.simulation.transient_beats &&
-                           started < p.simulation.transient_beats + opt.trace_beats;
-      integ.run_beat(beat, done, tracing ? opt.trace : nullptr, opt.trace_dt_s);
-      ++started;
-      const State& now = integ.state();
-      if (out.steady_state_beat < 0 && relative_change(now, previous_onset, p.solver.state_scale) <
-                                           p.simulation.steady_state_tolerance)
-        out.steady_state_beat = started;
-      previous_onset = now;
-      const double volume = integ.circulation().total_volume_ml(now.data());
-      out.volume_max_drift_ml =
-          std::fmax(out.volume_max_drift_ml, std::fabs(volume - out.volume_initial_ml));
-      if (opt.on_simulated_beat) opt.on_simulated_beat(started, volume);
-    } else {
-      integ.finish(done);
-    }
-    for (const BeatMeasurements& m : done) {
-      ++completed;
-      if (completed <= p.simulation.transient_beats) continue;
-      BeatRecord rec;
-      rec.beat = completed - p.simulation.transient_beats;
-      rec.onset_s = m.onset_s;
-      rec.rr_s = m.rr_s;
-      rec.hr_bpm = 60.0 / m.rr_s;
-      rec.values = compute_beat_indexes(m, V0_lv);
-      rr.add(m.rr_s);
-      bool complete = true;
-      for (std::size_t i = 0; i < kIndexCount; ++i) {
-        if (index_catalog()[i].kind != IndexKind::per_beat) continue;
-        if (std::isfinite(rec.values[i]))
-          per_beat[i].add(rec.values[i]);
-        else
-          complete = false;
-      }
-      if (!complete) ++out.incomplete_beats;
-      without_end_systole += !m.has_end_systole;
-      without_end_diastole += !m.has_end_diastole;
-      for (std::size_t s = 0; s < kSignalCount; ++s)
-        temporal[s].add_interval(m.rr_s, m.integral_x[s], m.integral_x2[s]);
-      if (opt.on_beat) opt.on_beat(rec);
-      if (opt.on_progress) opt.on_progress(rec.beat, p.simulation.beats);
-    }
+void SimulationRun::Impl::advance() {
+  if (opt.cancel && opt.cancel->load(std::memory_order_relaxed)) throw Interrupted();
+  done.clear();
+  // A beat is complete once the next ejection began, so the last collected beat may need
+  // one or two more beats to be simulated (not collected).
+  if (started < total + kExtraBeats) {
+    const Beat beat = schedule.next();
+    const bool tracing = opt.trace && started >= p.simulation.transient_beats &&
+                         started < p.simulation.transient_beats + opt.trace_beats;
+    integ.run_beat(beat, done, tracing ? opt.trace : nullptr, opt.trace_dt_s);
+    ++started;
+    const State& now = integ.state();
+    if (out.steady_state_beat < 0 && relative_change(now, previous_onset, p.solver.state_scale) <
+                                         p.simulation.steady_state_tolerance)
+      out.steady_state_beat = started;
+    previous_onset = now;
+    const double volume = integ.circulation().total_volume_ml(now.data());
+    out.volume_max_drift_ml =
+        std::fmax(out.volume_max_drift_ml, std::fabs(volume - out.volume_initial_ml));
+    if (opt.on_simulated_beat) opt.on_simulated_beat(started, volume);
+  } else {
+    integ.finish(done);
   }
+  for (const BeatMeasurements& m : done) collect(m);
+}
 
-  if (out.incomplete_beats == p.simulation.beats)
+void SimulationRun::Impl::collect(const BeatMeasurements& m) {
+  ++completed;
+  if (completed <= p.simulation.transient_beats) return;
+  BeatRecord rec;
+  rec.beat = completed - p.simulation.transient_beats;
+  rec.onset_s = m.onset_s;
+  rec.rr_s = m.rr_s;
+  rec.hr_bpm = 60.0 / m.rr_s;
+  rec.values = compute_beat_indexes(m, p.heart.lv.V0_ml);
+  rr.add(m.rr_s);
+  bool complete = true;
+  for (std::size_t i = 0; i < kIndexCount; ++i) {
+    if (index_catalog()[i].kind != IndexKind::per_beat) continue;
+    if (std::isfinite(rec.values[i]))
+      per_beat[i].add(rec.values[i]);
+    else
+      complete = false;
+  }
+  if (!complete) ++out.incomplete_beats;
+  without_end_systole += !m.has_end_systole;
+  without_end_diastole += !m.has_end_diastole;
+  for (std::size_t s = 0; s < kSignalCount; ++s)
+    temporal[s].add_interval(m.rr_s, m.integral_x[s], m.integral_x2[s]);
+  if (opt.on_beat) opt.on_beat(rec);
+  if (opt.on_progress) opt.on_progress(rec.beat, p.simulation.beats);
+}
+
+RunSummary SimulationRun::Impl::summary() const {
+  RunSummary s = out;
+  if (s.incomplete_beats == p.simulation.beats)
     throw NoCompleteBeat("no collected beat is complete: of " + std::to_string(p.simulation.beats) +
                          " beats, " + std::to_string(without_end_systole) +
                          " had no aortic valve closure (end-systole) and " +
@@ -107,20 +128,46 @@ RunSummary run_simulation(const Parameters& p, const RunOptions& opt) {
                          "shows them)");
   for (std::size_t i = 0; i < kIndexCount; ++i) {
     if (index_catalog()[i].kind == IndexKind::per_beat)
-      out.indexes[i] = {per_beat[i].mean(), per_beat[i].sd(), per_beat[i].count()};
+      s.indexes[i] = {per_beat[i].mean(), per_beat[i].sd(), per_beat[i].count()};
   }
-  for (std::size_t s = 0; s < kSignalCount; ++s)
-    out.indexes[static_cast<std::size_t>(kSignalIndex[s])] = {temporal[s].mean(), temporal[s].sd(),
-                                                              0};
-  out.collected_time_s = temporal[0].duration_s();
-  out.rr_mean_s = rr.mean();
-  out.rr_sd_s = rr.sd();
-  out.volume_final_ml = integ.circulation().total_volume_ml(integ.state().data());
-  out.solver = integ.statistics();
-  out.solver_method = integ.method_name();
-  out.wall_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  return out;
+  for (std::size_t k = 0; k < kSignalCount; ++k)
+    s.indexes[static_cast<std::size_t>(kSignalIndex[k])] = {temporal[k].mean(), temporal[k].sd(),
+                                                            0};
+  s.collected_time_s = temporal[0].duration_s();
+  s.rr_mean_s = rr.mean();
+  s.rr_sd_s = rr.sd();
+  s.volume_final_ml = integ.circulation().total_volume_ml(integ.state().data());
+  s.solver = integ.statistics();
+  s.solver_method = integ.method_name();
+  s.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return s;
+}
+
+SimulationRun::SimulationRun(const Parameters& p, const RunOptions& options)
+    : impl_(std::make_unique<Impl>(p, options)) {}
+SimulationRun::~SimulationRun() = default;
+SimulationRun::SimulationRun(SimulationRun&&) noexcept = default;
+SimulationRun& SimulationRun::operator=(SimulationRun&&) noexcept = default;
+
+void SimulationRun::advance() {
+  if (!finished()) impl_->advance();
+}
+bool SimulationRun::finished() const { return impl_->completed >= impl_->total; }
+std::int64_t SimulationRun::collected_beats() const {
+  return std::max<std::int64_t>(0, impl_->completed - impl_->p.simulation.transient_beats);
+}
+std::int64_t SimulationRun::simulated_beats() const { return impl_->started; }
+const HeartIntegrator& SimulationRun::integrator() const { return impl_->integ; }
+const Parameters& SimulationRun::parameters() const { return impl_->p; }
+RunSummary SimulationRun::summary() const {
+  if (!finished()) throw std::logic_error("SimulationRun::summary before the run finished");
+  return impl_->summary();
+}
+
+RunSummary run_simulation(const Parameters& p, const RunOptions& opt) {
+  SimulationRun run(p, opt);
+  while (!run.finished()) run.advance();
+  return run.summary();
 }
 
 }  // namespace afsim

@@ -5,6 +5,7 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <stdexcept>
 #include <string>
 
@@ -72,6 +73,32 @@ struct RunSummary {
   std::string solver_method;    ///< the method that integrated the run, as the stepper names it
   std::uint64_t stream_id = 0;  ///< the random stream of the seed the RR intervals came from
   double wall_seconds = 0;
+};
+
+/// One run advanced beat by beat, for a caller that hands control back between beats (the
+/// WebAssembly page, web/): run_simulation is a SimulationRun advanced to its end, so both give
+/// the same numbers. The options' callbacks are called as in run_simulation.
+class SimulationRun {
+ public:
+  SimulationRun(const Parameters& p, const RunOptions& options = {});
+  ~SimulationRun();
+  SimulationRun(SimulationRun&&) noexcept;
+  SimulationRun& operator=(SimulationRun&&) noexcept;
+
+  /// Simulates one more beat window (or completes the last collected beat); nothing once
+  /// finished. Throws SolverError, Interrupted as run_simulation.
+  void advance();
+  bool finished() const;
+  std::int64_t collected_beats() const;  ///< collected beats completed so far
+  std::int64_t simulated_beats() const;  ///< beat windows integrated so far (transient too)
+  const HeartIntegrator& integrator() const;
+  const Parameters& parameters() const;
+  /// The run's summary once finished (std::logic_error before); throws NoCompleteBeat.
+  RunSummary summary() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
 };
 
 /// Throws NoCompleteBeat when every collected beat is incomplete, SolverError when the

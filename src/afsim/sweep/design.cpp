@@ -9,6 +9,7 @@
 #include <set>
 #include <sstream>
 
+#include "afsim/model/number_text.hpp"
 #include "afsim/rhythm/random_stream.hpp"
 
 namespace afsim {
@@ -207,7 +208,7 @@ DesignRange parse_design_range(const std::string& text, bool with_count,
   if (parts.size() != (with_count ? 3u : 2u)) throw bad("wrong number of ':'-separated fields");
   auto number = [&](const std::string& s, const char* what) {
     double v = 0;
-    const auto res = std::from_chars(s.data(), s.data() + s.size(), v);
+    const auto res = parse_double(s.data(), s.data() + s.size(), v);
     if (res.ec != std::errc() || res.ptr != s.data() + s.size() || !std::isfinite(v))
       throw bad(std::string(what) + " '" + s + "' is not a finite number");
     return v;
