@@ -35,19 +35,60 @@ if(AFSIM_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-find_package(SUNDIALS 6 REQUIRED)
-find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(CLI11 REQUIRED)
-find_package(tomlplusplus REQUIRED)
-find_package(nlohmann_json 3 REQUIRED)
-find_package(Threads REQUIRED)
-# libcrypto: SHA-256 of recorded RR files (provenance in summary.json).
-find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)
-# Ceres Solver (Debian libceres-dev): the bound-constrained Levenberg-Marquardt fit of
-# `afsim calibrate` (src/afsim/calibration/fit.cpp, docs/calibration.md).
-find_package(Ceres 2 REQUIRED)
+# The WebAssembly build (`make web`, docs/web.md): configured by emcmake, it builds the layers
+# model ... simulation and the page's module (web/CMakeLists.txt) only. CVODES (SUNDIALS) and
+# libcrypto are native-only: AFSIM_WITH_CVODES and AFSIM_WITH_OPENSSL are OFF there (the
+# one-step methods integrate; an RR file's SHA-256 is not computed). toml++ is compiled
+# header-only and Eigen is header-only: both from Debian's headers, reached through a directory
+# of links (generated/web-include) so that no other /usr/include header enters the build.
+if(EMSCRIPTEN)
+  set(AFSIM_WEB ON)
+else()
+  set(AFSIM_WEB OFF)
+endif()
+option(AFSIM_WITH_CVODES "The CVODES stepper (solver.method = \"cvodes\"; SUNDIALS)" ON)
+option(AFSIM_WITH_OPENSSL "SHA-256 of recorded RR files with libcrypto (OpenSSL)" ON)
+if(AFSIM_WEB)
+  set(AFSIM_WITH_CVODES OFF)
+  set(AFSIM_WITH_OPENSSL OFF)
+  set(AFSIM_BUILD_TESTS OFF)
+  set(AFSIM_BUILD_BENCH OFF)
+  set(web_include "${CMAKE_BINARY_DIR}/generated/web-include")
+  file(MAKE_DIRECTORY "${web_include}")
+  file(CREATE_LINK /usr/include/toml++ "${web_include}/toml++" SYMBOLIC)
+  file(CREATE_LINK /usr/include/eigen3/Eigen "${web_include}/Eigen" SYMBOLIC)
+  add_library(afsim_web_toml INTERFACE)
+  target_include_directories(afsim_web_toml SYSTEM INTERFACE "${web_include}")
+  target_compile_definitions(afsim_web_toml INTERFACE TOML_HEADER_ONLY=1)
+  # The loader's and the solver's errors are C++ exceptions: emscripten disables them unless
+  # asked (JavaScript exception handling; Debian's 3.1.6 ships no wasm-exception libraries).
+  add_compile_options(-fexceptions)
+  add_link_options(-fexceptions)
+  add_library(afsim_web_eigen INTERFACE)
+  target_include_directories(afsim_web_eigen SYSTEM INTERFACE "${web_include}")
+  target_compile_definitions(afsim_web_eigen INTERFACE EIGEN_DONT_PARALLELIZE)
+else()
+  if(AFSIM_WITH_CVODES)
+    find_package(SUNDIALS 6 REQUIRED)
+  endif()
+  find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+  find_package(CLI11 REQUIRED)
+  find_package(tomlplusplus REQUIRED)
+  find_package(nlohmann_json 3 REQUIRED)
+  find_package(Threads REQUIRED)
+  # libcrypto: SHA-256 of recorded RR files (provenance in summary.json).
+  if(AFSIM_WITH_OPENSSL)
+    find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)
+  endif()
+  # Ceres Solver (Debian libceres-dev): the bound-constrained Levenberg-Marquardt fit of
+  # `afsim calibrate` (src/afsim/calibration/fit.cpp, docs/calibration.md).
+  find_package(Ceres 2 REQUIRED)
+endif()
 
 set(AFSIM_TOML tomlplusplus::tomlplusplus)
+if(AFSIM_WEB)
+  set(AFSIM_TOML afsim_web_toml)
+endif()
 if(AFSIM_FUZZ)
   # toml++ compiled in header-only mode (the same Debian 3.3 sources) instead of linking the
   # uninstrumented shared library, so the fuzzer also gets coverage and sanitizer checks
@@ -90,8 +131,17 @@ add_custom_target(afsim_build_commit COMMAND ${AFSIM_WRITE_BUILD_COMMIT}
 set(AFSIM_LAYER_GRAPH "")
 set(AFSIM_LAYERS "")
 function(afsim_layer name)
-  cmake_parse_arguments(PARSE_ARGV 1 L "" "" "DEPENDS;EXTRA_SOURCES")
+  cmake_parse_arguments(PARSE_ARGV 1 L "" "" "DEPENDS;EXTRA_SOURCES;EXCLUDE")
   file(GLOB sources CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/src/afsim/${name}/*.cpp")
+  foreach(x IN LISTS L_EXCLUDE)
+    list(REMOVE_ITEM sources "${CMAKE_SOURCE_DIR}/src/afsim/${name}/${x}")
+  endforeach()
+  if(NOT sources AND NOT L_EXTRA_SOURCES)
+    # A layer of headers only (the solver without CVODES): an empty file anchors its archive.
+    set(anchor "${CMAKE_BINARY_DIR}/generated/afsim_${name}_anchor.cpp")
+    file(CONFIGURE OUTPUT "${anchor}" CONTENT "// The ${name} layer is headers only here.\n")
+    set(sources "${anchor}")
+  endif()
   add_library(afsim_${name} STATIC ${sources} ${L_EXTRA_SOURCES})
   set_target_properties(afsim_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
   foreach(dep IN LISTS L_DEPENDS)
@@ -107,14 +157,40 @@ add_dependencies(afsim_model afsim_build_commit)
 target_include_directories(afsim_model PUBLIC "$<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/src>"
   "$<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated>" "$<INSTALL_INTERFACE:include>")
 afsim_layer(rhythm DEPENDS model)
-afsim_layer(solver DEPENDS model)
-target_link_libraries(afsim_solver PUBLIC SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared
-  SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared Eigen3::Eigen)
+# Without CVODES the solver layer is the one-step methods only: the CVODES stepper and its
+# SUNDIALS linear solver and vector operations are left out, and solver.method = "cvodes" is
+# refused when a run starts (simulation/heart_integrator.cpp).
+set(AFSIM_CVODES_SOURCES cvodes_stepper.cpp fixed_size_linear_solver.cpp optimised_vector_ops.cpp)
+if(AFSIM_WITH_CVODES)
+  afsim_layer(solver DEPENDS model)
+  target_link_libraries(afsim_solver PUBLIC SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared
+    SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared Eigen3::Eigen)
+  target_compile_definitions(afsim_solver PUBLIC AFSIM_WITH_CVODES=1)
+else()
+  afsim_layer(solver DEPENDS model EXCLUDE ${AFSIM_CVODES_SOURCES})
+  if(AFSIM_WEB)
+    target_link_libraries(afsim_solver PUBLIC afsim_web_eigen)
+  else()
+    target_link_libraries(afsim_solver PUBLIC Eigen3::Eigen)
+  endif()
+  target_compile_definitions(afsim_solver PUBLIC AFSIM_WITH_CVODES=0)
+endif()
 afsim_layer(analysis DEPENDS model)
 afsim_layer(input DEPENDS rhythm analysis
   EXTRA_SOURCES "${CMAKE_BINARY_DIR}/generated/embedded_data.cpp")
-target_link_libraries(afsim_input PUBLIC ${AFSIM_TOML} OpenSSL::Crypto)
+target_link_libraries(afsim_input PUBLIC ${AFSIM_TOML})
+if(AFSIM_WITH_OPENSSL)
+  target_link_libraries(afsim_input PUBLIC OpenSSL::Crypto)
+  target_compile_definitions(afsim_input PRIVATE AFSIM_WITH_OPENSSL=1)
+else()
+  target_compile_definitions(afsim_input PRIVATE AFSIM_WITH_OPENSSL=0)
+endif()
 afsim_layer(simulation DEPENDS rhythm solver analysis)
+# The WebAssembly build stops here: the page's module (web/) links input and simulation.
+if(AFSIM_WEB)
+  add_subdirectory(web)
+  return()
+endif()
 afsim_layer(output DEPENDS simulation input)
 target_link_libraries(afsim_output PUBLIC nlohmann_json::nlohmann_json)
 afsim_layer(study DEPENDS output)

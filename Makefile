@@ -8,7 +8,7 @@ CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 # CMAKE_GENERATOR only when it creates a build directory; an existing one keeps its generator.
 export CMAKE_GENERATOR ?= Ninja
 
-.PHONY: all deps build study test test-fast sanitize fuzz bench format format-check clean
+.PHONY: all deps build study test test-fast sanitize fuzz bench web format format-check clean
 
 all: build
 
@@ -27,8 +27,9 @@ study: deps $(BUILD)/CMakeCache.txt
 	cmake --build $(BUILD) -j $(JOBS) --target afsim
 	$(BUILD)/afsim study --out results
 
-## Every test (unit, physics, CLI, fidelity).
+## Every test (unit, physics, CLI, fidelity, and the page's: `make web` first when emcc is there).
 test: build
+	@if command -v emcc > /dev/null; then $(MAKE) --no-print-directory web; fi
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
 ## Tests without the slow end-to-end fidelity label.
@@ -88,6 +89,18 @@ fuzz: deps
 	[ $$rr_file_rc -eq 0 ] || echo "make fuzz: FINDING in fuzz_rr_file, input in $(FUZZ_DIR)/artifacts/rr_file-* (see fuzz/README.md)"; \
 	[ $$config_rc -eq 0 ] && [ $$rr_file_rc -eq 0 ]
 
+## The page (docs/web.md): the WebAssembly module of the layers model ... simulation and the
+## static site in $(WEB_BUILD)/site/ (serve it with python3 -m http.server -d build-web/site).
+## Debian's emscripten (scripts/install-deps.sh) with its prebuilt system libraries (no cache
+## is built); NODE_PATH lets its JavaScript optimiser find Debian's acorn when the node on PATH
+## is not Debian's. -O2: the module is the build's only optimised code.
+WEB_BUILD ?= build-web
+export NODE_PATH ?= /usr/share/nodejs
+web: deps
+	emcmake cmake -S . -B $(WEB_BUILD) -DCMAKE_BUILD_TYPE=Release \
+	  -DCMAKE_CXX_FLAGS_RELEASE="-O2 -DNDEBUG"
+	cmake --build $(WEB_BUILD) -j $(JOBS)
+
 ## Whole-run benchmark against the tight-tolerance and RK4 baselines (see BENCHMARKS.md).
 bench: build
 	cmake --build $(BUILD) -j $(JOBS) --target afsim_bench bench_model
@@ -100,4 +113,4 @@ format-check:
 	clang-format --dry-run -Werror $$(git ls-files '*.cpp' '*.hpp')
 
 clean:
-	rm -rf $(BUILD) build-asan build-fuzz
+	rm -rf $(BUILD) build-asan build-fuzz $(WEB_BUILD)

@@ -33,18 +33,34 @@ PACKAGES=(
   python3-build                    # python3 -m build --no-isolation --wheel (tests/python/)
   libopenmpi-dev openmpi-bin       # optional MPI: afsim sweep/sensitivity across ranks and
                                    # machines (mpirun; the build works without it)
+  emscripten                       # `make web`: the page's WebAssembly module (docs/web.md);
+                                   # Debian's 3.1.6 with its system libraries prebuilt
+  chromium                         # the page's browser test (tests/web/, headless)
 )
 
 missing=()
 for p in "${PACKAGES[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
-if [ ${#missing[@]} -eq 0 ]; then
-  exit 0
+# Node.js and npm (emscripten's JavaScript tools, the page's packages, the web tests): Debian's,
+# unless a node is already there (a nodesource nodejs ships its own npm and conflicts with
+# Debian's npm package).
+if ! command -v node > /dev/null || ! command -v npm > /dev/null; then missing+=(nodejs npm); fi
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "install-deps: installing ${missing[*]}"
+  SUDO=""
+  if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update -qq
+  $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
-echo "install-deps: installing ${missing[*]}"
-SUDO=""
-if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
-export DEBIAN_FRONTEND=noninteractive
-$SUDO apt-get update -qq
-$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+
+# The page's packages from the npm registry (web/package.json: uPlot for the plots,
+# puppeteer-core for the browser test), exactly as web/package-lock.json pins them; again only
+# when the lock file changed since the last install. The build itself never fetches anything.
+web="$(dirname "$0")/../web"
+if [ ! -f "$web/node_modules/.package-lock.json" ] ||
+   [ "$web/package-lock.json" -nt "$web/node_modules/.package-lock.json" ]; then
+  echo "install-deps: npm ci in web/ (uPlot, puppeteer-core)"
+  (cd "$web" && npm ci --no-audit --no-fund --loglevel=error)
+fi

@@ -127,3 +127,26 @@ add_test(NAME deb_packages COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/install/deb_p
   "${CMAKE_BINARY_DIR}" "${PROJECT_VERSION}")
 set_tests_properties(install_consumer deb_packages PROPERTIES LABELS install COST 20)
 endif()
+
+# The page's WebAssembly module (tests/web/, docs/web.md), built by `make web` into
+# AFSIM_WEB_SITE (`make test` builds it first when emcc is there): web_wasm_vs_native runs it
+# under Node against this build's program on the frozen cases of tests/web/cases.json;
+# web_browser drives the page in headless Chromium. Label web. Without emcc (emscripten is
+# installed by scripts/install-deps.sh) each only says that it is skipped. Not in the
+# sanitizer build (the module is not instrumented; the native side is the normal build's).
+if(NOT AFSIM_SANITIZE)
+  set(AFSIM_WEB_SITE "${CMAKE_SOURCE_DIR}/build-web/site" CACHE PATH
+    "The site `make web` builds (the page and its WebAssembly module)")
+  find_program(AFSIM_EMCC emcc)
+  find_program(AFSIM_NODE node)
+  if(AFSIM_EMCC AND AFSIM_NODE)
+    add_test(NAME web_wasm_vs_native COMMAND "${AFSIM_NODE}"
+      "${CMAKE_CURRENT_SOURCE_DIR}/web/wasm_vs_native.js" "${AFSIM_WEB_SITE}"
+      "$<TARGET_FILE:afsim>" "${CMAKE_SOURCE_DIR}" "${CMAKE_CURRENT_BINARY_DIR}/web-work")
+  else()
+    add_test(NAME web_wasm_vs_native COMMAND "${CMAKE_COMMAND}" -E echo
+      "web_wasm_vs_native skipped: emcc or node not found (scripts/install-deps.sh installs emscripten)")
+    set_tests_properties(web_wasm_vs_native PROPERTIES SKIP_REGULAR_EXPRESSION "skipped:")
+  endif()
+  set_tests_properties(web_wasm_vs_native PROPERTIES LABELS web COST 10)
+endif()

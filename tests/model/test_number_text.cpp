@@ -122,5 +122,73 @@ TEST(NumberText, AgreesBitForBitOnRandomDoublesInEveryNotation) {
   }
 }
 
+std::string std_to_chars(double v) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+TEST(NumberText, FormatsAsToCharsOnTheValuesOfTheInputs) {
+  for (double v : {0.0,
+                   -0.0,
+                   1.0,
+                   -1.0,
+                   2.42,
+                   0.07,
+                   1e-4,
+                   1e-5,
+                   0.0001234,
+                   123456.0,
+                   1234567.0,
+                   1e15,
+                   1e16,
+                   1e17,
+                   1e20,
+                   1e21,
+                   1e22,
+                   1e23,
+                   20150301.0,
+                   0.1,
+                   0.2,
+                   0.3,
+                   1.0 / 3,
+                   5e-324,
+                   2.2250738585072014e-308,
+                   1.7976931348623157e308,
+                   100.0,
+                   1000.0,
+                   0.000062,
+                   0.0017,
+                   9.5,
+                   1e100,
+                   std::ldexp(1.0, 60),
+                   std::ldexp(1.0, -60)})
+    EXPECT_EQ(format_double_shortest(v), std_to_chars(v)) << v;
+  EXPECT_EQ(format_double_shortest(HUGE_VAL), "inf");
+  EXPECT_EQ(format_double_shortest(-HUGE_VAL), "-inf");
+  EXPECT_EQ(format_double_shortest(std::nan("")), "nan");
+}
+
+TEST(NumberText, FormatsAsToCharsOnRandomDoubles) {
+  std::mt19937_64 rng(2115);
+  std::uniform_int_distribution<std::uint64_t> bits;
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  int checked = 0;
+  for (int i = 0; i < 20000; ++i) {
+    std::uint64_t u = bits(rng);
+    double v;
+    std::memcpy(&v, &u, sizeof v);
+    if (!std::isfinite(v)) continue;
+    ASSERT_EQ(format_double_shortest(v), std_to_chars(v)) << std::hexfloat << v;
+    // Values of the size of parameters, with few digits (0.07, 2.42) and many.
+    const double w = std::round(unit(rng) * 1000) / 100;
+    ASSERT_EQ(format_double_shortest(w), std_to_chars(w)) << w;
+    const double x = unit(rng) * std::pow(10.0, static_cast<int>(unit(rng) * 20) - 10);
+    ASSERT_EQ(format_double_shortest(x), std_to_chars(x)) << x;
+    checked += 3;
+  }
+  EXPECT_GT(checked, 50000);
+}
+
 }  // namespace
 }  // namespace afsim

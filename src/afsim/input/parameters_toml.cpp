@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "afsim/input/config_loader.hpp"
+#include "afsim/model/number_text.hpp"
 #include "afsim/model/parameter_schema.hpp"
 
 namespace afsim {
@@ -65,9 +66,7 @@ struct TomlWriter {
               const Range&) {
     begin(s);
     // Shortest text that reads back to the same double (2.42, not 2.4199999999999999).
-    char buf[64];
-    const auto res = std::to_chars(buf, buf + sizeof buf, f);
-    std::string t(buf, res.ptr);
+    std::string t = format_double_shortest(f);
     if (t.find_first_of(".eE") == std::string::npos && t.find("inf") == std::string::npos)
       t += ".0";
     os << n << " = " << t;

@@ -1,6 +1,8 @@
 #include "afsim/input/rr_file.hpp"
 
+#if AFSIM_WITH_OPENSSL
 #include <openssl/evp.h>
+#endif
 
 #include <algorithm>
 #include <charconv>
@@ -355,7 +357,8 @@ RrSeries rr_series_from_intervals(std::vector<double> rr_s, const std::string& n
   }
   RrSeries s;
   s.size_bytes = rr_s.size() * sizeof(double);
-  s.sha256 = sha256_hex(std::string_view(reinterpret_cast<const char*>(rr_s.data()), s.size_bytes));
+  s.sha256 = sha256_hex(
+      std::string_view(reinterpret_cast<const char*>(rr_s.data()), rr_s.size() * sizeof(double)));
   s.statistics = rr_series_statistics(rr_s);
   s.intervals_s = std::move(rr_s);
   s.source = std::move(source);
@@ -387,6 +390,11 @@ std::string read_rr_file_bytes(const std::filesystem::path& path) {
 }
 
 std::string sha256_hex(std::string_view bytes) {
+#if !AFSIM_WITH_OPENSSL
+  // A build without libcrypto (the WebAssembly one, docs/web.md) does not record the checksum.
+  static_cast<void>(bytes);
+  return "not computed (built without OpenSSL)";
+#else
   unsigned char digest[EVP_MAX_MD_SIZE];
   unsigned int length = 0;
   if (EVP_Digest(bytes.data(), bytes.size(), digest, &length, EVP_sha256(), nullptr) != 1)
@@ -398,6 +406,7 @@ std::string sha256_hex(std::string_view bytes) {
     hex += kDigits[digest[i] & 0xF];
   }
   return hex;
+#endif
 }
 
 }  // namespace afsim

@@ -4,7 +4,9 @@
 #include <cmath>
 #include <sstream>
 
+#if AFSIM_WITH_CVODES
 #include "afsim/solver/cvodes_stepper.hpp"
+#endif
 #include "afsim/solver/explicit_rk_method.hpp"
 #include "afsim/solver/one_step_stepper.hpp"
 #include "afsim/solver/rosenbrock_method.hpp"
@@ -58,7 +60,14 @@ std::unique_ptr<Stepper> make_stepper(const Parameters& p, HeartProblem& problem
       return std::make_unique<HeartOneStepStepper<ExplicitRkStepper<kStateCount>>>(
           problem, s, 0.0, y0.data(), "Dormand-Prince 5(4), FSAL, PI control");
   }
+#if AFSIM_WITH_CVODES
   return std::make_unique<CvodesStepper>(problem, s, 0.0, y0.data());
+#else
+  // A build without SUNDIALS (the WebAssembly one, docs/web.md) has the one-step methods only.
+  throw SolverError(
+      "solver.method = \"cvodes\" is not available in this build (no SUNDIALS; the WebAssembly "
+      "build has rodas4, rodas5p and dopri5)");
+#endif
 }
 }  // namespace
 

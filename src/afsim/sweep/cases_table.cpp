@@ -4,14 +4,13 @@
 #include <cmath>
 
 #include "afsim/analysis/index_catalog.hpp"
+#include "afsim/model/number_text.hpp"
 
 namespace afsim {
 
 std::string shortest_number(double v) {
   if (!std::isfinite(v)) return "nan";
-  char buf[64];
-  const auto res = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, res.ptr);
+  return format_double_shortest(v);
 }
 
 namespace {

@@ -229,9 +229,7 @@ DesignRange parse_design_range(const std::string& text, bool with_count,
 
 std::string design_value_text(const std::string& column, double v) {
   if (is_integer_column(column)) return std::to_string(std::llround(v));
-  char buf[64];
-  const auto res = std::to_chars(buf, buf + sizeof buf, v);
-  std::string s(buf, res.ptr);
+  std::string s = format_double_shortest(v);
   if (s.find_first_of(".eEn") == std::string::npos) s += ".0";  // a TOML float, not an integer
   return s;
 }
