@@ -93,8 +93,8 @@ class TraceBuffer final : public TraceSink {
 
 class WebRun {
  public:
-  WebRun(const std::string& config, const std::string& sets,
-         const std::string& rr_name, const std::string& rr_text, double trace_dt_s) {
+  WebRun(const std::string& config, const std::string& sets, const std::string& rr_name,
+         const std::string& rr_text, double trace_dt_s) {
     try {
       ConfigRequest request;
       for (std::size_t start = 0; start < sets.size();) {
@@ -219,8 +219,8 @@ EMSCRIPTEN_BINDINGS(afsim_web) {
   emscripten::function("indexCatalog", &index_catalog_js);
   emscripten::function("presetNames", &preset_names_js);
   emscripten::class_<WebRun>("WebRun")
-      .constructor<const std::string&, const std::string&, const std::string&,
-                   const std::string&, double>()
+      .constructor<const std::string&, const std::string&, const std::string&, const std::string&,
+                   double>()
       .function("error", &WebRun::error)
       .function("configToml", &WebRun::config_toml)
       .function("initialVolumeMl", &WebRun::initial_volume_ml)
