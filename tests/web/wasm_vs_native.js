@@ -12,7 +12,7 @@ const fs = require('fs');
 const path = require('path');
 const {execFileSync, spawnSync} = require('child_process');
 
-const [siteDir, afsim, sourceDir, workDir] = process.argv.slice(2);
+const [siteDir, afsim, sourceDir, workDir] = process.argv.slice(2).map((a) => path.resolve(a));
 if (!workDir) {
   console.error('usage: node wasm_vs_native.js SITE_DIR AFSIM_BINARY SOURCE_DIR WORK_DIR');
   process.exit(2);
@@ -43,10 +43,10 @@ function nativeSummary(name, configText, sets, rrFile) {
   return {summary: JSON.parse(fs.readFileSync(path.join(dir, 'out', 'summary.json'), 'utf8')), seconds};
 }
 
-function wasmRun(m, c) {
+function wasmRun(m, c, traceDt = 0) {
   const rrText = c.rr_file ? fs.readFileSync(path.join(sourceDir, c.rr_file), 'latin1') : '';
   const rrName = c.rr_file ? path.basename(c.rr_file) : '';
-  const run = new m.WebRun(c.config, c.sets.join('\n'), rrName, rrText, 0);
+  const run = new m.WebRun(c.config, c.sets.join('\n'), rrName, rrText, traceDt);
   if (run.error()) throw new Error(c.name + ': ' + run.error());
   let beats = 0;
   const t0 = process.hrtime.bigint();
@@ -120,6 +120,9 @@ createAfsim({wasmBinary: fs.readFileSync(path.join(siteDir, 'afsim_web.wasm'))})
     // "download config": the complete set the module loaded, run by the native program.
     const d = nativeSummary(c.name + '-downloaded', w.toml, [], c.rr_file);
     compare(c.name + ' (configToml via afsim run --config)', catalog, w.summary, d.summary, tol, true);
+    // The page traces every beat (P_lv, P_sas, P_la, V_lv every 2 ms): the same numbers.
+    const traced = wasmRun(m, c, 0.002);
+    compare(c.name + ' (traced as on the page)', catalog, traced.summary, n.summary, tol, true);
     results.push({c, w, n});
   }
   // The check can fail: the first case's module numbers against the second case's native ones.

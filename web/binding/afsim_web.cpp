@@ -17,7 +17,8 @@
 //   run.configToml()   the complete parameter set as TOML (`afsim run --config` runs it)
 //   run.step(n)        advances until n more beats are collected or the run ends:
 //                      {beats: [{beat, onsetS, rrS, hrBpm, values: [kIndexCount]}],
-//                       trace: {tS, pLv, pSas, pLa, vLv} (Float64Arrays), done, error}
+//                       trace: {tS, pLv, pSas, pLa, vLv} (Float64Arrays), simulated (beat
+//                       windows integrated so far, transient too), done, error}
 //   run.summary()      {indexes: [{mean, sd, count}], beats, rrMeanS, rrSdS, error} once done
 //   run.initialVolumeMl()   the blood volume at the start [ml]
 //   run.delete()       frees it (embind objects are not garbage-collected)
@@ -112,7 +113,7 @@ class WebRun {
       RunOptions options;
       if (trace_dt_s > 0) {
         options.trace = &trace_;
-        options.trace_beats = INT64_MAX;
+        options.trace_beats = INT64_MAX / 2;  // every collected beat (transient + this fits)
         options.trace_dt_s = trace_dt_s;
       }
       options.on_beat = [this](const BeatRecord& r) { pending_.push_back(r); };
@@ -154,6 +155,7 @@ class WebRun {
       out.set("trace", trace_.take());
     }
     out.set("beats", list);
+    out.set("simulated", run_ ? static_cast<double>(run_->simulated_beats()) : 0.0);
     out.set("done", !run_ || !error_.empty() || run_->finished());
     out.set("error", error_);
     return out;
