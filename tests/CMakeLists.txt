@@ -149,4 +149,19 @@ if(NOT AFSIM_SANITIZE)
     set_tests_properties(web_wasm_vs_native PROPERTIES SKIP_REGULAR_EXPRESSION "skipped:")
   endif()
   set_tests_properties(web_wasm_vs_native PROPERTIES LABELS web COST 10)
+  # The page in Debian's chromium, headless (puppeteer-core from web/node_modules, which
+  # scripts/install-deps.sh installs): screenshots in build/tests/web-browser/.
+  find_program(AFSIM_CHROMIUM NAMES chromium PATHS /usr/bin NO_DEFAULT_PATH)
+  if(AFSIM_EMCC AND AFSIM_NODE AND AFSIM_CHROMIUM)
+    add_test(NAME web_browser COMMAND "${AFSIM_NODE}"
+      "${CMAKE_CURRENT_SOURCE_DIR}/web/browser_test.js" "${AFSIM_WEB_SITE}"
+      "$<TARGET_FILE:afsim>" "${CMAKE_SOURCE_DIR}" "${CMAKE_CURRENT_BINARY_DIR}/web-browser")
+    set_tests_properties(web_browser PROPERTIES ENVIRONMENT "AFSIM_CHROMIUM=${AFSIM_CHROMIUM}"
+      TIMEOUT 300)
+  else()
+    add_test(NAME web_browser COMMAND "${CMAKE_COMMAND}" -E echo
+      "web_browser skipped: emcc, node or /usr/bin/chromium not found (scripts/install-deps.sh installs emscripten and chromium)")
+    set_tests_properties(web_browser PROPERTIES SKIP_REGULAR_EXPRESSION "skipped:")
+  endif()
+  set_tests_properties(web_browser PROPERTIES LABELS web COST 10)
 endif()

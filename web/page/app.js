@@ -309,7 +309,7 @@ function drawLoops(canvas, side, color) {
   const ctx = canvas.getContext('2d');
   const W = canvas.width, H = canvas.height;
   ctx.clearRect(0, 0, W, H);
-  const m = {l: 48, r: 10, t: 10, b: 34};
+  const m = {l: 48, r: 22, t: 10, b: 34};  // r: room for the last tick label
   const loops = page.values.loops || 10;
   const beats = side.beats.slice(-loops);
   const tr = side.trace;
@@ -405,7 +405,10 @@ function draw() {
            `${rate.toFixed(0)} simulated beats/s`;
   };
   const failed = af.error || nsr.error;
+  // A refused value stops both sides with the same message: say it once.
+  const errors = [...new Set([af.error, nsr.error].filter((e) => e))];
   showStatus(`${part(af, 'AF')}; ${part(nsr, 'sinus rhythm')}` +
+             (errors.length ? `: ${errors.join('; ')}` : '') +
              (page.paused ? ' (paused)' : ''), !!failed);
 }
 
