@@ -7,7 +7,7 @@
 // a value out of range and checks that the CLI's message appears next to the field. It checks
 // that the page kept drawing frames while it simulated, reports the simulated beats per second
 // in the browser, and saves screenshots (wide and phone-sized) in WORK_DIR.
-// Usage: node browser_test.js SITE_DIR AFSIM_BINARY SOURCE_DIR WORK_DIR
+// Usage: [AFSIM_WEB_BEATS=N] node browser_test.js SITE_DIR AFSIM_BINARY SOURCE_DIR WORK_DIR
 'use strict';
 const fs = require('fs');
 const http = require('http');
@@ -20,7 +20,9 @@ if (!workDir) {
   process.exit(2);
 }
 const TOLERANCE_REL = 1e-4;  // as tests/web/cases.json
-const BEATS = 200;  // issue 21: the indexes over 200 beats
+// Issue 21: the indexes over 200 beats. AFSIM_WEB_BEATS=2000 (at most the page's 2000) gives a
+// steadier speed figure (docs/web.md "Speed").
+const BEATS = Number(process.env.AFSIM_WEB_BEATS || 200);
 const CHROMIUM = process.env.AFSIM_CHROMIUM || '/usr/bin/chromium';
 let failures = 0, checks = 0;
 function check(ok, msg) {
