@@ -209,6 +209,69 @@ async function main() {
     console.log(`out of range: the page shows the CLI's '${cliLine}'`);
     await page.screenshot({path: path.join(workDir, 'page-refused.png')});
 
+    // A recorded RR file chosen for the AF side (the file input), then a malformed one dropped
+    // on the drop zone: the AF side runs the recording to the native numbers; the malformed
+    // file gets the CLI's file:line message next to the drop zone.
+    await page.goto(`${base}?beats=${BEATS}`, {waitUntil: 'load'});
+    await page.waitForFunction(() => window.afsimPage && window.afsimPage.ready, {timeout: 30000});
+    const rrSource = path.join(sourceDir, 'examples/rr-af-sample.txt');
+    await (await page.$('#rr-file')).uploadFile(rrSource);
+    await page.waitForFunction(() => {
+      const p = window.afsimPage;
+      return p.sides.af && p.sides.af.sets.includes('rhythm.kind = "recorded"') &&
+             p.sides.af.done && p.sides.nsr.done &&
+             document.querySelector('#indexes td.af[data-final="yes"]');
+    }, {timeout: 120000, polling: 100});
+    const rec = await page.evaluate(() => {
+      const p = window.afsimPage;
+      const table = {};
+      for (const tr of document.querySelectorAll('#indexes tbody tr')) {
+        const td = tr.querySelector('td.af');
+        table[tr.dataset.key] = {af: {mean: Number(td.dataset.mean), sd: Number(td.dataset.sd)}};
+      }
+      return {table, toml: p.sides.af.toml, error: p.sides.af.error, beats: p.sides.af.beats.length,
+              name: document.getElementById('rr-name').textContent};
+    });
+    check(!rec.error && /rr-af-sample\.txt/.test(rec.name),
+          `recorded RR file: error '${rec.error}', shown '${rec.name}'`);
+    const recDir = path.join(workDir, 'recorded');
+    fs.rmSync(recDir, {recursive: true, force: true});
+    fs.mkdirSync(recDir, {recursive: true});
+    fs.writeFileSync(path.join(recDir, 'config.toml'), rec.toml);
+    fs.copyFileSync(rrSource, path.join(recDir, 'rr-af-sample.txt'));
+    const recNative = nativeSummary('recorded-native', ['--config', path.join(recDir, 'config.toml')]);
+    check(rec.beats === recNative.beats,
+          `recorded RR file: the page collected ${rec.beats} beats, native ${recNative.beats}`);
+    compareTable('af with the recorded RR file: page vs afsim run --config of its downloaded config',
+                 rec.table, 'af', recNative);
+    await page.screenshot({path: path.join(workDir, 'page-recorded.png'), fullPage: true});
+
+    await page.evaluate(() => {
+      const dt = new DataTransfer();
+      dt.items.add(new File(['0.8\n0.8x\n'], 'bad.txt', {type: 'text/plain'}));
+      document.getElementById('rr-drop').dispatchEvent(
+        new DragEvent('drop', {dataTransfer: dt, bubbles: true, cancelable: true}));
+    });
+    await page.waitForFunction(() => {
+      const e = document.querySelector('[data-error-for="rhythm.rr_file"]');
+      return e && e.textContent.length > 0;
+    }, {timeout: 10000});
+    const rrShown = await page.$eval('[data-error-for="rhythm.rr_file"]', (e) => e.textContent);
+    const badDir = path.join(workDir, 'bad-rr');
+    fs.rmSync(badDir, {recursive: true, force: true});
+    fs.mkdirSync(badDir, {recursive: true});
+    fs.writeFileSync(path.join(badDir, 'bad.txt'), '0.8\n0.8x\n');
+    fs.writeFileSync(path.join(badDir, 'config.toml'),
+                     'base = "anselmino2015-af"\n[rhythm]\nkind = "recorded"\nrr_file = "bad.txt"\n');
+    const badCli = spawnSync(afsim, ['run', '--config', path.join(badDir, 'config.toml'), '--out',
+                                     path.join(badDir, 'out')], {encoding: 'utf8'});
+    // The CLI names the file by its path, the page by its name: the same line after that.
+    const badLine = badCli.stderr.trim().split('\n').pop()
+                      .replace(/^afsim: error: /, '').replace(badDir + path.sep, '');
+    check(badCli.status === 2 && /^bad\.txt:2: /.test(badLine) && rrShown.split('\n').includes(badLine),
+          `malformed RR file: the page shows '${rrShown}', the CLI (exit ${badCli.status}) '${badLine}'`);
+    console.log(`malformed RR file dropped on the page: the page shows the CLI's '${badLine}'`);
+
     // Phone-sized: the page in one column.
     await page.setViewport({width: 390, height: 844, deviceScaleFactor: 2});
     await page.goto(`${base}?beats=40`, {waitUntil: 'load'});
@@ -218,7 +281,8 @@ async function main() {
     check(overflow <= 1, `on a 390 px screen the page is ${overflow} px wider than the screen`);
     await page.screenshot({path: path.join(workDir, 'page-phone.png'), fullPage: true});
     check(consoleErrors.length === 0, `errors in the page: ${consoleErrors.join(' | ')}`);
-    console.log(`screenshots: ${path.join(workDir, 'page.png')}, page-refused.png, page-phone.png`);
+    console.log(`screenshots: ${path.join(workDir, 'page.png')}, page-refused.png, ` +
+                `page-recorded.png, page-phone.png`);
   } finally {
     await browser.close();
     server.close();
