@@ -70,6 +70,9 @@ RunSummary run_simulation(const Parameters& p, const RunOptions& opt) {
       integ.finish(done);
     }
     for (const BeatMeasurements& m : done) {
+      // One ejection can complete two beats (a beat without one is completed by the next's),
+      // so the last batch may hold a beat past the run's: it is not collected.
+      if (completed == total) break;
       ++completed;
       if (completed <= p.simulation.transient_beats) continue;
       BeatRecord rec;
