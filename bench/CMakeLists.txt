@@ -17,3 +17,7 @@ target_link_libraries(afsim_bench PRIVATE afsim_core afsim_bench_environment CLI
 # Soak test (BENCHMARKS.md "Soak"): one long run reported in blocks of beats.
 add_executable(afsim_soak afsim_soak.cpp)
 target_link_libraries(afsim_soak PRIVATE afsim_core afsim_bench_environment CLI11::CLI11)
+
+# The design of the parameter-space bench (bench/parameter-space.py, docs/reliability.md).
+add_executable(parameter_space_design parameter_space_design.cpp)
+target_link_libraries(parameter_space_design PRIVATE afsim_core CLI11::CLI11)

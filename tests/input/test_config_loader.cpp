@@ -789,7 +789,7 @@ TEST_F(ConfigLoader, AfRateLawAdmissibleAtNoHeartRateIsAConfigError) {
                    "af_gamma_intercept_per_s", "admissible at no heart rate"});
   expect_error(
       with_overrides({"rhythm.af_gamma_slope_per_s2 = 0", "rhythm.af_gamma_intercept_per_s = -1"}),
-      {"af_gamma_slope_per_s2", "admissible at no heart rate"});
+      {"af_gamma_slope_per_s2", "gamma = 0 * mu - 1 with cv", "admissible at no heart rate"});
   expect_error(with_overrides({"rhythm.af_cv = 0.05"}),
                {"rhythm.af_cv", "cv 0.05", "admissible at no heart rate"});
   expect_error(with_overrides({"rhythm.af_gamma_slope_per_s2 = -1e308",

@@ -63,9 +63,12 @@ std::pair<double, double> emg_admissible_hr_range_bpm(double cv, double gamma_sl
         format_double("%g", intercept) + " 1/s)");
   }
   const auto none_admissible = [&]() {
-    return std::invalid_argument("EMG rate law gamma = " + format_double("%g", slope) + " * mu + " +
-                                 format_double("%g", intercept) + " with cv " +
-                                 format_double("%g", cv) + " is admissible at no heart rate");
+    // "gamma = -45.6 * mu - 98.5", not "... * mu + -98.5".
+    const std::string plus_intercept = intercept < 0.0 ? " - " + format_double("%g", -intercept)
+                                                       : " + " + format_double("%g", intercept);
+    return std::invalid_argument("EMG rate law gamma = " + format_double("%g", slope) + " * mu" +
+                                 plus_intercept + " with cv " + format_double("%g", cv) +
+                                 " is admissible at no heart rate");
   };
   if (slope < 0.0) {
     // q is a concave parabola in mu with q(0) = -1 and q(-intercept/slope) = -1 (gamma = 0).
