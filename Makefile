@@ -50,43 +50,47 @@ sanitize: deps
 	cmake --build build-asan -j $(JOBS)
 	cd build-asan && ctest --output-on-failure -j $(JOBS) -LE fidelity
 
-## libFuzzer + ASan + UBSan on the config loader (fuzz_config) and the RR-file parser
-## (fuzz_rr_file), FUZZ_SECONDS/2 each (fuzz/README.md). New corpus entries and crash artifacts
-## go to build-fuzz/, never into the repository; any finding fails.
+## libFuzzer + ASan + UBSan on four parsers (fuzz/README.md): the config loader (fuzz_config), the
+## RR-file parser (fuzz_rr_file), the sweep's design file (fuzz_sweep_design) and the calibration
+## file (fuzz_calibration_file), FUZZ_SECONDS/4 each. New corpus entries and crash artifacts go
+## to build-fuzz/, never into the repository; any finding fails.
 ## FUZZ_SEED=N fixes libFuzzer's random seed (0 = a new one each run); CI uses 1, so a CI run
 ## replays the same mutation sequence from the committed corpus instead of a new random one.
-## With JOBS > 1 the two targets run side by side (one core each), so `make fuzz` takes
-## FUZZ_SECONDS/2; their logs are printed when both have finished (and stay in $(FUZZ_DIR)/).
+## With JOBS > 1 the targets run two at a time (one core each), so `make fuzz` takes
+## FUZZ_SECONDS/2; their logs are printed when all have finished (and stay in $(FUZZ_DIR)/).
 FUZZ_SECONDS ?= 60
 FUZZ_SEED ?= 0
 FUZZ_DIR := build-fuzz/fuzz-run
-# Seconds per target: half of FUZZ_SECONDS, at least 1 (libFuzzer's 0 would mean no limit).
-FUZZ_TARGET_SECONDS = $(shell s=$$(( $(FUZZ_SECONDS) / 2 )); [ $$s -ge 1 ] || s=1; echo $$s)
+FUZZ_TARGETS := config rr_file sweep_design calibration_file
+# Seconds per target: a quarter of FUZZ_SECONDS, at least 1 (libFuzzer's 0 would mean no limit).
+FUZZ_TARGET_SECONDS = $(shell s=$$(( $(FUZZ_SECONDS) / 4 )); [ $$s -ge 1 ] || s=1; echo $$s)
 FUZZ_FLAGS = -max_total_time=$(FUZZ_TARGET_SECONDS) -seed=$(FUZZ_SEED) -timeout=10 \
   -max_len=16384 -print_final_stats=1
-FUZZ_CONFIG = UBSAN_OPTIONS=print_stacktrace=1 build-fuzz/fuzz/fuzz_config $(FUZZ_DIR)/corpus \
-  -dict=fuzz/config.dict $(FUZZ_FLAGS) -artifact_prefix=$(FUZZ_DIR)/artifacts/
-FUZZ_RR_FILE = UBSAN_OPTIONS=print_stacktrace=1 build-fuzz/fuzz/fuzz_rr_file \
-  $(FUZZ_DIR)/rr_file-corpus -dict=fuzz/rr_file.dict $(FUZZ_FLAGS) \
-  -artifact_prefix=$(FUZZ_DIR)/artifacts/rr_file-
+# fuzz_one NAME: runs fuzz/fuzz_NAME on its copy of fuzz/corpus/NAME/ with fuzz/NAME.dict, the
+# log in $(FUZZ_DIR)/fuzz_NAME.log, crash inputs as $(FUZZ_DIR)/artifacts/NAME-*; its exit code
+# in $(FUZZ_DIR)/fuzz_NAME.rc.
+FUZZ_ONE = fuzz_one() { \
+  UBSAN_OPTIONS=print_stacktrace=1 build-fuzz/fuzz/fuzz_$$1 $(FUZZ_DIR)/$$1-corpus \
+    -dict=fuzz/$$1.dict $(FUZZ_FLAGS) -artifact_prefix=$(FUZZ_DIR)/artifacts/$$1- \
+    > $(FUZZ_DIR)/fuzz_$$1.log 2>&1; echo $$? > $(FUZZ_DIR)/fuzz_$$1.rc; }
 fuzz: deps
 	cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=Fuzz -DCMAKE_CXX_FLAGS_FUZZ="-O1 -g" \
 	  -DCMAKE_CXX_COMPILER=/usr/bin/clang++ -DAFSIM_FUZZ=ON -DAFSIM_BUILD_TESTS=OFF \
 	  -DAFSIM_BUILD_BENCH=OFF
-	cmake --build build-fuzz -j $(JOBS) --target fuzz_config fuzz_rr_file
-	mkdir -p $(FUZZ_DIR)/corpus $(FUZZ_DIR)/rr_file-corpus $(FUZZ_DIR)/artifacts
-	cp -L fuzz/corpus/config/* $(FUZZ_DIR)/corpus/
-	cp -L fuzz/corpus/rr_file/* $(FUZZ_DIR)/rr_file-corpus/
-	@echo '$(FUZZ_CONFIG)'; echo '$(FUZZ_RR_FILE)'
-	@config() { $(FUZZ_CONFIG) > $(FUZZ_DIR)/fuzz_config.log 2>&1; }; \
-	rr_file() { $(FUZZ_RR_FILE) > $(FUZZ_DIR)/fuzz_rr_file.log 2>&1; }; \
+	cmake --build build-fuzz -j $(JOBS) --target $(addprefix fuzz_,$(FUZZ_TARGETS))
+	mkdir -p $(FUZZ_DIR)/artifacts
+	@for t in $(FUZZ_TARGETS); do mkdir -p $(FUZZ_DIR)/$$t-corpus; \
+	  cp -L fuzz/corpus/$$t/* $(FUZZ_DIR)/$$t-corpus/; done
+	@echo 'each of $(FUZZ_TARGETS): build-fuzz/fuzz/fuzz_NAME $(FUZZ_DIR)/NAME-corpus -dict=fuzz/NAME.dict $(FUZZ_FLAGS)'
+	@$(FUZZ_ONE); \
 	if [ $(JOBS) -gt 1 ]; then \
-	  config & pid=$$!; rr_file; rr_file_rc=$$?; wait $$pid; config_rc=$$?; \
-	else config; config_rc=$$?; rr_file; rr_file_rc=$$?; fi; \
-	cat $(FUZZ_DIR)/fuzz_config.log $(FUZZ_DIR)/fuzz_rr_file.log; \
-	[ $$config_rc -eq 0 ] || echo "make fuzz: FINDING in fuzz_config, input in $(FUZZ_DIR)/artifacts/ (see fuzz/README.md)"; \
-	[ $$rr_file_rc -eq 0 ] || echo "make fuzz: FINDING in fuzz_rr_file, input in $(FUZZ_DIR)/artifacts/rr_file-* (see fuzz/README.md)"; \
-	[ $$config_rc -eq 0 ] && [ $$rr_file_rc -eq 0 ]
+	  fuzz_one config & fuzz_one rr_file; wait; \
+	  fuzz_one sweep_design & fuzz_one calibration_file; wait; \
+	else for t in $(FUZZ_TARGETS); do fuzz_one $$t; done; fi; \
+	ok=0; for t in $(FUZZ_TARGETS); do cat $(FUZZ_DIR)/fuzz_$$t.log; done; \
+	for t in $(FUZZ_TARGETS); do [ "$$(cat $(FUZZ_DIR)/fuzz_$$t.rc)" -eq 0 ] || { ok=1; \
+	  echo "make fuzz: FINDING in fuzz_$$t, input in $(FUZZ_DIR)/artifacts/$$t-* (see fuzz/README.md)"; }; \
+	done; exit $$ok
 
 ## Whole-run benchmark against the tight-tolerance and RK4 baselines (see BENCHMARKS.md).
 bench: build

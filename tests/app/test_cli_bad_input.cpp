@@ -974,6 +974,145 @@ TEST_F(CliBadInput, SweepThreadsAboveTheCap) {
                      {"--threads", "1 to 256"});
 }
 
+// The design file of `afsim sweep --design` (issue 22, item 5: the classes of
+// fuzz/corpus/sweep_design/bad-*): FILE:LINE[:COLUMN] and what is wrong, before any case runs.
+TEST_F(CliBadInput, SweepDesignEmptyFileHasNoHeader) {
+  write_text(root_ / "d.csv", "# only a comment\n");
+  expect_input_error({"sweep", "--design", (root_ / "d.csv").string(), "--quiet"},
+                     {(root_ / "d.csv").string() + ":1: no header line (a design is CSV: KEY,"});
+}
+
+TEST_F(CliBadInput, SweepDesignHeaderWithoutCases) {
+  write_text(root_ / "d.csv", "hr,seed\n");
+  expect_input_error({"sweep", "--design", (root_ / "d.csv").string(), "--quiet"},
+                     {(root_ / "d.csv").string() + ":2: no cases (one line per case)"});
+}
+
+TEST_F(CliBadInput, SweepDesignRowWithTooFewCells) {
+  write_text(root_ / "d.csv", "hr,seed\n70,1\n80\n");
+  expect_input_error({"sweep", "--design", (root_ / "d.csv").string(), "--quiet"},
+                     {(root_ / "d.csv").string() + ":3:2: 1 cell, but the header has 2"});
+}
+
+TEST_F(CliBadInput, SweepDesignEmptyCell) {
+  write_text(root_ / "d.csv", "hr,seed\n70,\n");
+  expect_input_error({"sweep", "--design", (root_ / "d.csv").string(), "--quiet"},
+                     {(root_ / "d.csv").string() + ":2:2: empty value for 'seed'"});
+}
+
+TEST_F(CliBadInput, SweepDesignEmptyColumnName) {
+  write_text(root_ / "d.csv", ",seed\n70,1\n");
+  expect_input_error({"sweep", "--design", (root_ / "d.csv").string(), "--quiet"},
+                     {(root_ / "d.csv").string() + ":1:1: empty column name"});
+}
+
+TEST_F(CliBadInput, SweepDesignKeySetTwice) {
+  write_text(root_ / "d.csv", "hr,rhythm.hr_bpm\n70,80\n");
+  expect_input_error({"sweep", "--design", (root_ / "d.csv").string(), "--quiet"},
+                     {(root_ / "d.csv").string() +
+                      ":1:2: column 'rhythm.hr_bpm' sets rhythm.hr_bpm again (column 1: 'hr')"});
+}
+
+TEST_F(CliBadInput, SweepDesignCellOfTheWrongType) {
+  write_text(root_ / "d.csv", "hr,beats\n70,2.5\n");
+  expect_input_error({"sweep", "--design", (root_ / "d.csv").string(), "--quiet"},
+                     {(root_ / "d.csv").string() +
+                      ":2:2: key 'simulation.beats' must be an integer, got a float"});
+}
+
+TEST_F(CliBadInput, SweepDesignCellWithAnUnterminatedString) {
+  write_text(root_ / "d.csv", "hr,rhythm.af_law\n70,\"scarsoglio2014\n");
+  expect_input_error({"sweep", "--design", (root_ / "d.csv").string(), "--quiet"},
+                     {(root_ / "d.csv").string() + ":2:2: TOML syntax error: "});
+}
+
+TEST_F(CliBadInput, SweepDesignUnknownPresetInACell) {
+  write_text(root_ / "d.csv", "preset,hr\nnone,70\n");
+  expect_input_error({"sweep", "--design", (root_ / "d.csv").string(), "--quiet"},
+                     {(root_ / "d.csv").string() + ":2:1: unknown preset 'none' (available: "});
+}
+
+TEST_F(CliBadInput, SweepDesignRelationOfARowNamesItsLine) {
+  write_text(root_ / "d.csv",
+             "valves.mitral.theta_min_deg,valves.mitral.theta_max_deg\n5,75\n80,10\n");
+  expect_input_error({"sweep", "--design", (root_ / "d.csv").string(), "--quiet"},
+                     {(root_ / "d.csv").string() + ":3: valves.mitral: theta_min_deg",
+                      "must be below theta_max_deg"});
+}
+
+TEST_F(CliBadInput, SweepDesignControlCharacterIsWrittenAsHex) {
+  write_text(root_ / "d.csv", std::string("hr,rhythm\n70,\"a\0b\"\n", 19));
+  expect_input_error({"sweep", "--design", (root_ / "d.csv").string(), "--quiet"},
+                     {(root_ / "d.csv").string() + ":2:2: key 'rhythm.kind' = \"a\\x00b\" is not "
+                                                   "one of af, nsr, fixed, recorded"});
+}
+
+// The calibration file of `afsim calibrate FILE` (issue 22, item 5: the classes of
+// fuzz/corpus/calibration_file/bad-*): FILE[:LINE] and what is wrong, before anything runs.
+const std::string kCalibrationParameter =
+    "[[parameter]]\nkey = \"heart.lv.E_active_mmHg_per_ml\"\nlower = 1.5\nupper = 3.5\n";
+const std::string kCalibrationTarget = "[[target]]\nindex = \"SV\"\nvalue = 58.0\nsd = 3.0\n";
+
+TEST_F(CliBadInput, CalibrationFileWithoutBase) {
+  write_text(root_ / "cal.toml", kCalibrationParameter + kCalibrationTarget);
+  expect_input_error(
+      {"calibrate", (root_ / "cal.toml").string()},
+      {(root_ / "cal.toml").string() + ": missing 'base' (a preset name or a file)"});
+}
+
+TEST_F(CliBadInput, CalibrationFileBaseFileNotFound) {
+  write_text(root_ / "cal.toml",
+             "base = \"missing.toml\"\n" + kCalibrationParameter + kCalibrationTarget);
+  expect_input_error({"calibrate", (root_ / "cal.toml").string()},
+                     {(root_ / "cal.toml").string() + ":1: base config file '" +
+                      (root_ / "missing.toml").string() + "' not found"});
+}
+
+TEST_F(CliBadInput, CalibrationFileTomlSyntaxError) {
+  write_text(root_ / "cal.toml", "base = \"anselmino2015-af\"\n[[parameter]\nkey = \"x\n");
+  expect_input_error({"calibrate", (root_ / "cal.toml").string()},
+                     {(root_ / "cal.toml").string() + ":2: TOML syntax error: "});
+}
+
+TEST_F(CliBadInput, CalibrationFileUnknownKeySaysWhatWasMeant) {
+  write_text(root_ / "cal.toml", "base = \"anselmino2015-af\"\nbeat = 3\n" + kCalibrationParameter +
+                                     kCalibrationTarget);
+  expect_input_error({"calibrate", (root_ / "cal.toml").string()},
+                     {(root_ / "cal.toml").string() +
+                      ":2: unknown key 'beat' in the file (did you mean 'beats'?)"});
+}
+
+TEST_F(CliBadInput, CalibrationFileValueOfTheWrongType) {
+  write_text(root_ / "cal.toml", "base = \"anselmino2015-af\"\nbeats = 6.5\n" +
+                                     kCalibrationParameter + kCalibrationTarget);
+  expect_input_error(
+      {"calibrate", (root_ / "cal.toml").string()},
+      {(root_ / "cal.toml").string() + ":2: 'beats' must be an integer, got a float"});
+}
+
+TEST_F(CliBadInput, CalibrationFileKeyFittedTwice) {
+  write_text(root_ / "cal.toml", "base = \"anselmino2015-af\"\n" + kCalibrationParameter +
+                                     kCalibrationParameter + kCalibrationTarget +
+                                     kCalibrationTarget);
+  expect_input_error({"calibrate", (root_ / "cal.toml").string()},
+                     {(root_ / "cal.toml").string() + ":6: key 'heart.lv.E_active_mmHg_per_ml' is "
+                                                      "fitted twice"});
+}
+
+TEST_F(CliBadInput, CalibrationFileWithoutTargets) {
+  write_text(root_ / "cal.toml", "base = \"anselmino2015-af\"\n" + kCalibrationParameter);
+  expect_input_error(
+      {"calibrate", (root_ / "cal.toml").string()},
+      {(root_ / "cal.toml").string() + ": no [[target]]: give at least one measured index"});
+}
+
+TEST_F(CliBadInput, CalibrationFileControlCharacterIsWrittenAsHex) {
+  write_text(root_ / "cal.toml", "base = \"anselmino2015-af\"\n\"beats\\u0001\" = 3\n" +
+                                     kCalibrationParameter + kCalibrationTarget);
+  expect_input_error({"calibrate", (root_ / "cal.toml").string()},
+                     {(root_ / "cal.toml").string() + ":2: unknown key 'beats\\x01' in the file"});
+}
+
 TEST_F(CliBadInput, SensitivityRangeUnknownKeyNamesTheOption) {
   expect_input_error({"sensitivity", "--range", "heart.lv.E_activ_mmHg_per_ml=2:3", "--range",
                       "hr=60:70", "--n", "2", "--quiet"},

@@ -173,6 +173,24 @@ sd = 3.0
                "cal.toml:1: ", "did you mean 'anselmino2015-af'?");
 }
 
+// A control character of a quoted key or string, which the message quotes, is written as \xHH:
+// the message stays one line (as fuzz_calibration_file requires).
+TEST(CalibrationFileErrors, ControlCharactersInMessagesAreEscaped) {
+  EXPECT_EQ(
+      error_of(kHeader + "\"heart.lv.E_active_mmHg_per_ml\\u0001\" = 1\n" + kParameter + kTarget),
+      "cal.toml:5: unknown key 'heart.lv.E_active_mmHg_per_ml\\x01' in the file (did you "
+      "mean 'parameter'?)");
+  const std::string m = error_of(kHeader + R"(
+[[parameter]]
+key = "a\nb"
+lower = 1
+upper = 2
+)" + kTarget);
+  EXPECT_EQ(m.rfind("cal.toml:7: ", 0), 0u) << m;
+  EXPECT_NE(m.find("a\\x0Ab"), std::string::npos) << m;
+  EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+}
+
 TEST(CalibrationFileErrors, KeysThatCannotBeFitted) {
   expect_error(kHeader + R"(
 [[parameter]]

@@ -46,6 +46,20 @@ TEST(DesignCsv, ReadsHeaderRowsCommentsAndCrlf) {
   EXPECT_EQ(back.rows, d.rows);
 }
 
+// A CR around a cell is whitespace, as a space or a tab: "70,1\r\r\n" (a file converted to CRLF
+// twice) is the case 70,1, not the TOML text "1\r"; design_to_csv wrote that cell back as the
+// line's CRLF, so design.csv read back another design (found by fuzz_sweep_design).
+TEST(DesignCsv, CarriageReturnsAroundACellAreWhitespace) {
+  const Design d = parse_design_csv("hr,seed\r\r\n70,1\r\r\n\r\n80 \r,\t2\r\n51\t\r,3\n", "d.csv");
+  EXPECT_EQ(d.columns, (std::vector<std::string>{"hr", "seed"}));
+  EXPECT_EQ(d.rows, (std::vector<std::vector<std::string>>{{"70", "1"}, {"80", "2"}, {"51", "3"}}));
+  EXPECT_EQ(d.lines, (std::vector<std::size_t>{2, 4, 5}));
+  const Design back = parse_design_csv(design_to_csv(d), "again.csv");
+  EXPECT_EQ(back.columns, d.columns);
+  EXPECT_EQ(back.rows, d.rows);
+  EXPECT_EQ(design_error("hr,seed\n70,\r\r\n"), "d.csv:2:2: empty value for 'seed'");
+}
+
 TEST(DesignCsv, MalformedFilesNameLineAndColumn) {
   EXPECT_EQ(design_error("hr,heart.lv.E_activ_mmHg_per_ml\n70,2\n"),
             "d.csv:1:2: unknown key 'heart.lv.E_activ_mmHg_per_ml' (did you mean "
@@ -76,6 +90,20 @@ TEST(CaseParameters, BadValuesNameTheCellWithTheLoadersMessage) {
   EXPECT_EQ(case_error("preset,hr\nnosuch,70\n"),
             "d.csv:2:1: unknown preset 'nosuch' (available: anselmino2015-af, nsr, "
             "korakianitis-shi-2006)");
+}
+
+// A control character in a quoted column name or cell (which the message quotes) is written as
+// \xHH: the message stays one line of text, and whole (as fuzz_sweep_design requires).
+TEST(DesignCsv, ControlCharactersInMessagesAreEscaped) {
+  EXPECT_EQ(design_error("hr,\"heart.lv.E_active\x01\"\n70,2\n"),
+            "d.csv:1:2: unknown key '\"heart.lv.E_active\\x01\"' (columns are configuration keys "
+            "or hr, rhythm, seed, beats, preset)");
+  EXPECT_EQ(case_error("hr,rhythm\n70,\"a\x02\"\n"),
+            "d.csv:2:2: key 'rhythm.kind' = \"a\\x02\" is not one of af, nsr, fixed, recorded");
+  // A NUL in a cell: the whole message (it was cut after "= \"a").
+  const char nul[] = "hr,rhythm\n70,\"a\0b\"\n";
+  EXPECT_EQ(case_error(std::string(nul, sizeof nul - 1)),
+            "d.csv:2:2: key 'rhythm.kind' = \"a\\x00b\" is not one of af, nsr, fixed, recorded");
 }
 
 TEST(CaseParameters, ColumnsOverrideTheBaseRequest) {

@@ -44,10 +44,12 @@
 
 namespace afsim {
 
-/// A bad calibration file: an input error (a ConfigError, so commands exit with 2).
+/// A bad calibration file: an input error (a ConfigError, so commands exit with 2). The message
+/// is one line: a control character of a quoted key or string is written as \xHH.
 class CalibrationError : public ConfigError {
  public:
-  using ConfigError::ConfigError;
+  explicit CalibrationError(const std::string& message)
+      : ConfigError(printable_in_message(message)) {}
 };
 
 enum class ParameterScale { linear, log };

@@ -105,6 +105,10 @@ std::vector<std::string> parameter_keys();
 /// `s` as a TOML basic string ("..." with quotes, backslashes and control characters escaped),
 /// e.g. to pass a file name as an override: "rhythm.rr_file = " + toml_basic_string(path).
 std::string toml_basic_string(std::string_view s);
+/// `text` for a one-line message: a control character but tab (which TOML and CSV files reject
+/// anyway, but a message may quote) as \xHH, so that the message stays one line, and whole
+/// (what() would end at a NUL).
+std::string printable_in_message(std::string_view text);
 /// Levenshtein distance (did-you-mean suggestions).
 std::size_t edit_distance(std::string_view a, std::string_view b);
 /// The configuration key a misspelt `key` most likely meant (the loader's did-you-mean).

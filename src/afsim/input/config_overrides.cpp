@@ -2,29 +2,7 @@
 // and the config file, and the rhythm-atria rule that relates layers.
 #include "afsim/input/config_overrides.hpp"
 
-#include <cstdio>
-
 namespace afsim::config {
-
-namespace {
-
-/// `text` for a message, a control character (which TOML rejects anyway) as \xHH: the message
-/// stays one line, and whole (what() would end at a NUL).
-std::string printable(std::string_view text) {
-  std::string out;
-  for (const char c : text) {
-    if (const auto u = static_cast<unsigned char>(c); (u < 0x20 && c != '\t') || u == 0x7f) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\x%02X", static_cast<unsigned>(u));
-      out += buf;
-    } else {
-      out += c;
-    }
-  }
-  return out;
-}
-
-}  // namespace
 
 void apply_overrides(FlatConfig& cfg, const std::vector<ConfigOverride>& overrides,
                      std::set<std::string>& user_keys) {
@@ -39,8 +17,9 @@ void apply_overrides(FlatConfig& cfg, const std::vector<ConfigOverride>& overrid
       continue;
     }
     const std::string& o = typed_or_text.text;
-    const std::string source =
-        typed_or_text.origin.empty() ? "--set '" + printable(o) + "'" : typed_or_text.origin;
+    const std::string source = typed_or_text.origin.empty()
+                                   ? "--set '" + printable_in_message(o) + "'"
+                                   : typed_or_text.origin;
     if (o.find('=') == std::string::npos)
       throw ConfigError(source + ": expected KEY=VALUE, e.g. rhythm.hr_bpm=90");
     FlatConfig set_layer = parse_toml(o, source);

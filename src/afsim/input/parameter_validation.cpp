@@ -137,8 +137,11 @@ struct Loader {
         f = e;
         return;
       }
-    throw ConfigError(v.origin + ": key '" + key + "' = \"" + std::get<std::string>(v.v) +
-                      "\" is not one of " + names);
+    // The value as the user wrote it, a control character as \xHH (a NUL would cut the
+    // message where a sweep's or a calibration's message quotes this one's what()).
+    throw ConfigError(v.origin + ": key '" + key + "' = \"" +
+                      printable_in_message(std::get<std::string>(v.v)) + "\" is not one of " +
+                      names);
   }
 };
 

@@ -15,10 +15,14 @@ namespace afsim {
 
 namespace {
 
+/// `s` without the spaces, tabs and carriage returns around it. A CR is whitespace anywhere
+/// around a cell, not only before the line's LF: a cell "1\r" (from "70,1\r\r\n") was passed on
+/// as TOML text with the CR, and design_to_csv wrote it back as the line's CRLF, which reads
+/// back without it (found by fuzz_sweep_design).
 std::string trim(std::string_view s) {
-  const auto b = s.find_first_not_of(" \t");
+  const auto b = s.find_first_not_of(" \t\r");
   if (b == std::string_view::npos) return {};
-  const auto e = s.find_last_not_of(" \t");
+  const auto e = s.find_last_not_of(" \t\r");
   return std::string(s.substr(b, e - b + 1));
 }
 

@@ -31,10 +31,11 @@
 
 namespace afsim {
 
-/// A malformed design; an input error (a ConfigError: exit code 2).
+/// A malformed design; an input error (a ConfigError: exit code 2). The message is one line: a
+/// control character of a quoted cell or column name is written as \xHH.
 class DesignError : public ConfigError {
  public:
-  using ConfigError::ConfigError;
+  explicit DesignError(const std::string& message) : ConfigError(printable_in_message(message)) {}
 };
 
 struct Design {
