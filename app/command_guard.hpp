@@ -14,7 +14,11 @@
 
 namespace afsim::app {
 
-inline void fail_line(const std::string& msg) { std::cerr << "afsim: error: " << msg << '\n'; }
+/// The error line: `msg` with a control character as \xHH (printable_in_message), so that
+/// whatever text of the input a message quotes, stderr gets exactly one line.
+inline void fail_line(const std::string& msg) {
+  std::cerr << "afsim: error: " << printable_in_message(msg) << '\n';
+}
 
 /// Before any simulation of a command that draws figures: gnuplot must be on PATH, or the
 /// command stops at once as an input error (exit 2), naming `alternative` (e.g. "add

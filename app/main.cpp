@@ -5,6 +5,7 @@
 #include <string_view>
 #include <vector>
 
+#include "afsim/input/config_loader.hpp"
 #include "afsim/version.hpp"
 #include "commands.hpp"
 
@@ -59,7 +60,9 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);
-    std::cerr << "afsim: error: " << plain_message(e) << " (see afsim --help)\n";
+    // One line, whatever the option's value holds (--preset $'a\nb').
+    std::cerr << "afsim: error: " << afsim::printable_in_message(plain_message(e))
+              << " (see afsim --help)\n";
     return afsim::app::kInputError;
   }
   for (const auto& command : commands)

@@ -974,6 +974,16 @@ TEST_F(CliBadInput, SweepThreadsAboveTheCap) {
                      {"--threads", "1 to 256"});
 }
 
+// Whatever an option's value holds, the message is one line: a control character of the value
+// it quotes is written as \xHH (the CLI11 message of --preset, and every message afsim prints).
+TEST_F(CliBadInput, PresetWithALineBreakIsOneLine) {
+  expect_input_error(short_run({"--preset", "a\nb"}), {"--preset: a\\x0Ab not in {"});
+  const fs::path cfg = root_ / "base.toml";
+  write_text(cfg, "base = \"a\\nb\"\n");
+  expect_input_error({"run", "--config", cfg.string()},
+                     {cfg.string() + ":1: unknown preset 'a\\x0Ab' as base (did you mean"});
+}
+
 // The design file of `afsim sweep --design` (issue 22, item 5: the classes of
 // fuzz/corpus/sweep_design/bad-*): FILE:LINE[:COLUMN] and what is wrong, before any case runs.
 TEST_F(CliBadInput, SweepDesignEmptyFileHasNoHeader) {

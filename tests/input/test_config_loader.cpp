@@ -825,6 +825,12 @@ TEST_F(ConfigLoader, UnknownPreset) {
   expect_error(with_preset("nosuch"),
                {"unknown preset 'nosuch'", "anselmino2015-af", "nsr", "korakianitis-shi-2006"});
   expect_error(file_request("base = \"AF\"\n"), {"unknown preset 'AF'"});
+  // A name with a control character (any text from --preset or Python's preset=, a base
+  // string with an escape) is quoted with it as \xHH: the message stays one line (found by
+  // feeding the fuzz_config corpus through Python's preset=, tests/python/test_fuzz_corpus.py).
+  expect_error(with_preset("a\x01\nb"), {"unknown preset 'a\\x01\\x0Ab' (available: "});
+  expect_error(file_request("base = \"a\\nb\"\n"),
+               {":1: unknown preset 'a\\x0Ab' as base (did you mean "});
 }
 
 TEST_F(ConfigLoader, MissingKeyWithoutBase) {

@@ -68,6 +68,8 @@ def test_heart_rate_outside_the_schema_has_one_message_naming_hr():
      "rhythm: key 'rhythm.kind' = \"sinus\" is not one of af, nsr, fixed, recorded"),
     (lambda: afsim.run(hr="fast"), "hr: must be a number, got 'fast'"),
     (lambda: afsim.run(preset=3), "preset: must be a string, got 3"),
+    (lambda: afsim.run(preset="a\x01\nb"),
+     "unknown preset 'a\\x01\\x0Ab' (available: anselmino2015-af, nsr, korakianitis-shi-2006)"),
     (lambda: afsim.run(set={"heart.lv.V0_ml": -1}),
      "set['heart.lv.V0_ml']: key 'heart.lv.V0_ml' = -1 is out of range: must be >= 0 ml"),
     (lambda: afsim.run(set="heart.lv.V0_ml=-1"),

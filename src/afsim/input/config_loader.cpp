@@ -86,8 +86,8 @@ Parameters load_layers(const ConfigRequest& req, std::optional<std::string_view>
       // A base named by the config file: its file and line, and the preset meant.
       const auto it = file_layer.find("base");
       if (it == file_layer.end() || config::preset_text(*base)) throw;
-      throw ConfigError(it->second.origin + ": unknown preset '" + *base + "' as base (did you " +
-                        "mean '" + config::closest_preset(*base) +
+      throw ConfigError(it->second.origin + ": unknown preset '" + printable_in_message(*base) +
+                        "' as base (did you " + "mean '" + config::closest_preset(*base) +
                         "'? available: " + config::join_presets() + ")");
     }
   }

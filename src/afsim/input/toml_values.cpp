@@ -69,11 +69,14 @@ void flatten(const toml::table& t, const std::string& prefix, const std::string&
 }
 
 FlatConfig resolve_preset_chain(std::string_view name, int depth) {
-  if (depth > 8) throw ConfigError("preset base chain too deep at '" + std::string(name) + "'");
+  // The name as given, a control character as \xHH (a preset from --preset or Python's preset=
+  // is any text; the message stays one line).
+  if (depth > 8)
+    throw ConfigError("preset base chain too deep at '" + printable_in_message(name) + "'");
   const auto text = preset_text(name);
   if (!text)
-    throw ConfigError("unknown preset '" + std::string(name) + "' (available: " + join_presets() +
-                      ")");
+    throw ConfigError("unknown preset '" + printable_in_message(name) +
+                      "' (available: " + join_presets() + ")");
   FlatConfig layer = parse_toml(*text, "preset " + std::string(name));
   FlatConfig out;
   if (auto it = layer.find("base"); it != layer.end())
