@@ -3,10 +3,12 @@
 // their start and 1.25 times the wall time of an uninterrupted run of the same command. After
 // each kill every visible file in --out must be complete: equal to the file of the same name
 // that the uninterrupted run wrote (JSON files compared as parsed, without their wall times),
-// a sweep's manifest.json (still "running") parsed. No file may be left whose name starts with
-// "." (AtomicFile's named temporaries are ".NAME.tmp-PID-N"). A killed sweep is then finished by
-// `afsim sweep --resume` (or run again when it was killed before its manifest was written), and
-// its cases.csv, design.csv and case records must equal the uninterrupted run's. (A study or a
+// a sweep's manifest.json (still "running") parsed. The only hidden file a kill may leave is
+// AtomicFile's named temporary ".NAME.tmp-PID-N" of an output NAME of that directory and the
+// killed process's PID: a write killed between naming the written-out file and renaming it into
+// place. A killed sweep is then finished by `afsim sweep --resume` (or run again when it was
+// killed before its manifest was written), which removes those temporaries, and its cases.csv,
+// design.csv and case records must equal the uninterrupted run's, with no other file. (A study or a
 // compare writes all its files out before renaming any, so a kill leaves all or none of them
 // but for the instants between two renames; a sweep commits each case as it finishes.)
 #include <gtest/gtest.h>
@@ -46,6 +48,18 @@ std::vector<fs::path> files_under(const fs::path& dir) {
     if (it->is_regular_file()) files.push_back(fs::relative(it->path(), dir));
   std::sort(files.begin(), files.end());
   return files;
+}
+
+/// Whether `relative` is AtomicFile's named temporary ".NAME.tmp-PID-N" of an output NAME of
+/// the reference (in the same directory), written by the process `pid`.
+bool temporary_of(const fs::path& relative, const fs::path& reference, int pid) {
+  const std::string name = relative.filename().string();
+  const std::string tag = ".tmp-" + std::to_string(pid) + "-";
+  const auto at = name.rfind(tag);
+  if (name.empty() || name.front() != '.' || at == std::string::npos || at < 2) return false;
+  const std::string counter = name.substr(at + tag.size());
+  if (counter.empty() || counter.find_first_not_of("0123456789") != std::string::npos) return false;
+  return fs::exists(reference / relative.parent_path() / name.substr(1, at - 1));
 }
 
 bool hidden(const fs::path& relative) {
@@ -96,6 +110,7 @@ class CliKills : public afsim::testing_support::TempDirFixture {
     int finished = 0;       ///< had exited 0 before it
     int with_outputs = 0;   ///< killed with some but not all of the outputs in --out
     std::size_t files = 0;  ///< visible files checked, over every kill
+    int temporaries = 0;    ///< named temporaries of interrupted writes left by a kill
     int resumed = 0;        ///< sweeps finished by --resume
     int rerun = 0;          ///< sweeps killed before their manifest, run again
   };
@@ -123,8 +138,10 @@ class CliKills : public afsim::testing_support::TempDirFixture {
     for (int k = 0; k < kKills; ++k) {
       const fs::path dir = root_ / ("kill-" + std::to_string(k));
       const double at = moment(rng);
+      int pid = 0;
       {
         Process p(with_out(dir), root_);
+        pid = p.pid();
         std::this_thread::sleep_for(std::chrono::duration<double>(at));
         ::kill(p.pid(), SIGKILL);
         const auto r = p.wait();
@@ -138,8 +155,12 @@ class CliKills : public afsim::testing_support::TempDirFixture {
       }
       int visible = 0;
       for (const auto& f : files_under(dir)) {
-        EXPECT_FALSE(hidden(f)) << name << " killed at " << at << " s left " << (dir / f);
-        if (hidden(f)) continue;
+        if (hidden(f)) {
+          EXPECT_TRUE(temporary_of(f, reference, pid))
+              << name << " killed at " << at << " s left " << (dir / f);
+          ++c.temporaries;
+          continue;
+        }
         ++visible;
         ++c.files;
         const std::string why = incomplete(dir, reference, f);
@@ -152,7 +173,8 @@ class CliKills : public afsim::testing_support::TempDirFixture {
     std::cout << "[kills] " << name << ": " << kKills << " SIGKILLs in (0, " << 1.25 * wall
               << ") s: " << c.killed << " killed (" << c.with_outputs
               << " with some but not all outputs), " << c.finished << " had finished; " << c.files
-              << " visible files checked";
+              << " visible files checked, " << c.temporaries
+              << " temporaries of interrupted writes";
     if (name == "sweep") std::cout << "; " << c.resumed << " resumed, " << c.rerun << " rerun";
     std::cout << std::endl;
     EXPECT_GE(c.killed, kKills / 4) << "the moments must catch the command while it runs";

@@ -220,8 +220,17 @@ TEST_F(SweepCli, ResumeAfterSigkillRunsOnlyWhatIsMissing) {
   ASSERT_GE(before, 3u);
   ASSERT_LT(before, 12u) << "the sweep finished before it could be killed";
   EXPECT_FALSE(fs::exists(root_ / "killed" / "cases.csv"));
+  // What a kill between AtomicFile's naming of a written-out file and its rename leaves: a named
+  // temporary, of a case record or of a file the sweep rewrites as it goes (manifest.json,
+  // cases.csv); --resume removes both kinds (the second was left: found by the kill test).
+  const fs::path top_tmp = root_ / "killed" / ".manifest.json.tmp-999999-7";
+  const fs::path case_tmp = root_ / "killed" / "cases" / ".000005.json.tmp-999999-8";
+  write_text(top_tmp, "{\n");
+  write_text(case_tmp, "{\n");
   const auto resumed = afsim({"sweep", "--resume", path("killed")});
   ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_FALSE(fs::exists(top_tmp));
+  EXPECT_FALSE(fs::exists(case_tmp));
   EXPECT_NE(resumed.out.find("resumed"), std::string::npos) << resumed.out;
   EXPECT_EQ(read_text(root_ / "killed" / "cases.csv"), read_text(root_ / "full" / "cases.csv"));
   // Nothing is rerun a second time.

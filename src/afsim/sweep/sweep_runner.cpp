@@ -331,12 +331,17 @@ SweepResult run_sweep(const SweepPlan& plan, const SweepSettings& settings) {
   if (settings.resume) {
     records = load_finished_cases(plan, fingerprints);
     std::filesystem::create_directories(plan.out / "cases");
-    // Temporaries of records that a kill interrupted mid-write (AtomicFile's ".<name>.tmp-*").
-    std::error_code ec;
-    for (const auto& e : std::filesystem::directory_iterator(plan.out / "cases", ec)) {
-      const std::string name = e.path().filename().string();
-      if (name.starts_with(".") && name.find(".tmp-") != std::string::npos)
-        std::filesystem::remove(e.path(), ec);
+    // Temporaries of files that a kill interrupted between naming and renaming them
+    // (AtomicFile's ".<name>.tmp-*"): the records in cases/, and cases.csv and manifest.json,
+    // which the sweep rewrites as it goes (found by the kill test, tests/app/test_cli_kills.cpp).
+    // The lock is held: no other afsim writes here.
+    for (const auto& d : {plan.out, plan.out / "cases"}) {
+      std::error_code ec;
+      for (const auto& e : std::filesystem::directory_iterator(d, ec)) {
+        const std::string name = e.path().filename().string();
+        if (name.starts_with(".") && name.find(".tmp-") != std::string::npos)
+          std::filesystem::remove(e.path(), ec);
+      }
     }
   } else {
     std::error_code ec;
