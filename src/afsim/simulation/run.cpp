@@ -90,6 +90,9 @@ void SimulationRun::Impl::advance() {
 }
 
 void SimulationRun::Impl::collect(const BeatMeasurements& m) {
+  // One ejection can complete two beats (a beat without one is completed by the next's), so
+  // the last batch may hold a beat past the run's: it is not collected.
+  if (completed == total) return;
   ++completed;
   if (completed <= p.simulation.transient_beats) return;
   BeatRecord rec;
