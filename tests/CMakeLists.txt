@@ -30,9 +30,13 @@ foreach(src IN LISTS AFSIM_TEST_SOURCES)
   get_filename_component(name "${src}" NAME_WE)
   get_filename_component(dir "${src}" DIRECTORY)
   get_filename_component(label "${dir}" NAME)
-  # Not under the sanitizers: the fidelity tests, and the Table 1 calibration (a fit of ~60
-  # evaluations through the code of the other calibration tests: it checks numbers).
-  if(AFSIM_SANITIZE AND (label STREQUAL "fidelity" OR name STREQUAL "test_table1_calibration"))
+  # Not under the sanitizers: the fidelity tests, the Table 1 calibration (a fit of ~60
+  # evaluations through the code of the other calibration tests: it checks numbers), and the
+  # kill test (60 SIGKILLs of the program: what it checks is the files a killed process leaves,
+  # which a sanitizer cannot see, and the paths it interrupts run in the other app tests; 80 s
+  # of the sanitize stage's 151 s of tests, 2026-12-25).
+  if(AFSIM_SANITIZE AND (label STREQUAL "fidelity" OR name STREQUAL "test_table1_calibration"
+                         OR name STREQUAL "test_cli_kills"))
     continue()
   endif()
   add_executable(${name} "${src}")

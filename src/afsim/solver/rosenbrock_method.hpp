@@ -45,7 +45,8 @@
 //   SparseNewtonMatrix<N>  the default for 8 <= N <= 64: the pattern analysed at run time, an
 //       order with short dependency chains, static pivots, a growth check and DenseLu as the
 //       fallback (sparse_newton_matrix.hpp);
-//   DenseLuNewtonMatrix<N>, EigenNewtonMatrix<N>  partial pivoting (dense_newton_matrix.hpp).
+//   DenseLuNewtonMatrix<N>, EigenNewtonMatrix<N>  partial pivoting (dense_lu_newton_matrix.hpp,
+//       eigen_newton_matrix.hpp).
 // Form + factor + 6 solves (one Rodas4 attempt) on the circulation's Jacobian at mid-systole
 // (40 of 484 entries non-zero), gamma h = 0.25e-3 s, CPU time, median of 5, one run
 // (2026-12-25, GCC 12 -O3, shared 2-core machine, load ~3.5; build/bench/bench_linear_algebra
@@ -64,7 +65,8 @@
 #include <cstdint>
 #include <type_traits>
 
-#include "afsim/solver/dense_newton_matrix.hpp"
+#include "afsim/solver/dense_lu_newton_matrix.hpp"
+#include "afsim/solver/eigen_newton_matrix.hpp"
 #include "afsim/solver/one_step_method.hpp"
 #include "afsim/solver/rosenbrock_tableaus.hpp"
 #include "afsim/solver/sparse_newton_matrix.hpp"

@@ -44,7 +44,7 @@
 #include <emmintrin.h>
 #endif
 
-#include "afsim/solver/dense_lu.hpp"
+#include "afsim/solver/dense_lu_newton_matrix.hpp"
 #include "afsim/solver/sparse_lu_analysis.hpp"
 
 namespace afsim {
@@ -77,16 +77,13 @@ class SparseNewtonMatrix {
     }
     ++statistics_.fallbacks;
     dense_used_ = true;
-    for (std::size_t j = 0; j < N; ++j)
-      for (std::size_t i = 0; i < N; ++i)
-        dense_a_[j * N + i] = (i == j ? diag : 0.0) - J[i * N + j];
-    return dense_.factor(dense_a_.data()) == 0;
+    return fallback_.factor(J, diag);
   }
 
   /// b <- (diag I - J)^-1 b with the last successful factorisation.
   void solve(double* b) const {
     if (dense_used_) {
-      dense_.solve(dense_a_.data(), b);
+      fallback_.solve(b);
       return;
     }
     std::array<double, N> y;  // in the elimination order
@@ -182,9 +179,7 @@ class SparseNewtonMatrix {
   SymbolicLu<N> sym_{};                // the operation lists of row_pattern_
   std::array<double, N * N> a_{};      // column-major; only the structural entries are used
   std::array<double, N> inv_diag_{};
-  // The fallback.
-  DenseLu<N> dense_{};
-  std::array<double, N * N> dense_a_{};
+  DenseLuNewtonMatrix<N> fallback_{};  // partial pivoting, when the diagonal pivots fail
 };
 
 }  // namespace afsim

@@ -26,7 +26,7 @@
 #include <cstdint>
 #include <utility>
 
-#include "afsim/solver/dense_lu.hpp"
+#include "afsim/solver/dense_lu_newton_matrix.hpp"
 #include "afsim/solver/sparse_lu_analysis.hpp"
 
 namespace afsim {
@@ -50,16 +50,13 @@ class StaticSparseNewtonMatrix {
     }
     ++statistics_.fallbacks;
     dense_used_ = true;
-    for (std::size_t j = 0; j < N; ++j)
-      for (std::size_t i = 0; i < N; ++i)
-        dense_a_[j * N + i] = (i == j ? diag : 0.0) - J[i * N + j];
-    return dense_.factor(dense_a_.data()) == 0;
+    return fallback_.factor(J, diag);
   }
 
   /// b <- (diag I - J)^-1 b with the last successful factorisation.
   void solve(double* b) const {
     if (dense_used_) {
-      dense_.solve(dense_a_.data(), b);
+      fallback_.solve(b);
       return;
     }
     std::array<double, N> y;  // in the elimination order
@@ -151,9 +148,7 @@ class StaticSparseNewtonMatrix {
   Statistics statistics_{};
   std::array<double, N * N> a_{};  // column-major; only the structural entries are used
   std::array<double, N> inv_diag_{};
-  // The fallback.
-  DenseLu<N> dense_{};
-  std::array<double, N * N> dense_a_{};
+  DenseLuNewtonMatrix<N> fallback_{};  // partial pivoting, when the diagonal pivots fail
 };
 
 }  // namespace afsim

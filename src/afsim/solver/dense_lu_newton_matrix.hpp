@@ -1,12 +1,10 @@
 #pragma once
-// Newton matrices I / (gamma h) - J of a Rosenbrock method (rosenbrock_method.hpp) with partial
-// pivoting, for any pattern: DenseLuNewtonMatrix<N> (the project's DenseLu<N>) and
-// EigenNewtonMatrix<N> (Eigen's fixed-size PartialPivLU). The sparse ones are
-// sparse_newton_matrix.hpp (pattern found at run time) and static_sparse_newton_matrix.hpp
-// (pattern known when compiling); rosenbrock_method.hpp compares their costs.
-#include <Eigen/Dense>
+// DenseLuNewtonMatrix<N>: the Newton matrix I / (gamma h) - J of a Rosenbrock method
+// (rosenbrock_method.hpp) with partial pivoting, for any pattern, on the project's DenseLu<N>.
+// It is also the fallback of the sparse ones (sparse_newton_matrix.hpp,
+// static_sparse_newton_matrix.hpp) when their diagonal pivots fail; rosenbrock_method.hpp
+// compares the costs of all of them.
 #include <array>
-#include <cmath>
 #include <cstddef>
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -52,34 +50,6 @@ class DenseLuNewtonMatrix {
  private:
   std::array<double, N * N> a_{};
   DenseLu<N> lu_;
-};
-
-/// I / (gamma h) - J with Eigen's fixed-size PartialPivLU.
-template <std::size_t N>
-class EigenNewtonMatrix {
-  using Matrix = Eigen::Matrix<double, static_cast<int>(N), static_cast<int>(N)>;
-  using RowMajorMatrix =
-      Eigen::Matrix<double, static_cast<int>(N), static_cast<int>(N), Eigen::RowMajor>;
-  using Vector = Eigen::Matrix<double, static_cast<int>(N), 1>;
-
- public:
-  bool factor(const double* jacobian_rowmajor, double diag) {
-    const Eigen::Map<const RowMajorMatrix> jac(jacobian_rowmajor);
-    lu_.compute(diag * Matrix::Identity() - jac);
-    // PartialPivLU does not report singularity: a zero (or non-finite) pivot on U's diagonal.
-    const auto u_diag = lu_.matrixLU().diagonal();
-    for (Eigen::Index k = 0; k < u_diag.size(); ++k)
-      if (!(std::fabs(u_diag[k]) > 0.0) || !std::isfinite(u_diag[k])) return false;
-    return true;
-  }
-  void solve(double* b) const {
-    Eigen::Map<Vector> v(b);
-    const Vector x = lu_.solve(v);  // a copy: the solve must not alias its right-hand side
-    v = x;
-  }
-
- private:
-  Eigen::PartialPivLU<Matrix> lu_;
 };
 
 }  // namespace afsim
