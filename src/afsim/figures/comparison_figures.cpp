@@ -16,7 +16,7 @@
 #include "afsim/figures/csv_columns.hpp"
 #include "afsim/figures/figure_set.hpp"
 #include "afsim/figures/gnuplot_script.hpp"
-#include "afsim/study/rate_study.hpp"
+#include "afsim/output/rate_directory.hpp"
 
 namespace afsim {
 namespace {

@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <sstream>
 
-#include "afsim/study/rate_study.hpp"
+#include "afsim/output/rate_directory.hpp"
 
 namespace afsim::gnuplot {
 

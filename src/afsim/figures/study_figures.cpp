@@ -19,7 +19,7 @@
 #include "afsim/figures/figure_set.hpp"
 #include "afsim/figures/gnuplot_script.hpp"
 #include "afsim/figures/rr_histogram.hpp"
-#include "afsim/study/rate_study.hpp"
+#include "afsim/output/rate_directory.hpp"
 
 namespace afsim {
 namespace {

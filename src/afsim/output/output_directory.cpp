@@ -60,7 +60,7 @@ const std::array<Ownership, 5>& ownerships() {
 }
 
 /// hr_75, hr_62.5: the per-rate directories of a study and of compare's af/ and nsr/
-/// (heart_rate_dir_name, study/rate_study.hpp).
+/// (heart_rate_dir_name, rate_directory.hpp).
 bool is_rate_directory(const fs::path& entry) {
   const std::string name = entry.filename().string();
   if (!name.starts_with("hr_") || name.size() == 3) return false;

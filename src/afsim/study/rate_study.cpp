@@ -14,12 +14,6 @@
 
 namespace afsim {
 
-std::string heart_rate_dir_name(double hr_bpm) {
-  std::ostringstream os;
-  os << "hr_" << hr_bpm;
-  return os.str();
-}
-
 std::uint64_t heart_rate_stream_id(double hr_bpm) {
   return static_cast<std::uint64_t>(std::llround(hr_bpm * 1000.0));
 }

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "afsim/model/parameters.hpp"
+#include "afsim/output/rate_directory.hpp"
 #include "afsim/output/table1_csv.hpp"
 #include "afsim/simulation/run.hpp"
 
@@ -44,8 +45,6 @@ struct StudyResult {
 /// Progress of heart rate i: beats collected so far out of total.
 using StudyProgress = std::function<void(std::size_t i, std::int64_t done, std::int64_t total)>;
 
-/// Name of the per-heart-rate sub-directory ("hr_50", "hr_72.5").
-std::string heart_rate_dir_name(double hr_bpm);
 /// Random stream of a heart rate (see above).
 std::uint64_t heart_rate_stream_id(double hr_bpm);
 
