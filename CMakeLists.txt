@@ -196,8 +196,8 @@ target_link_libraries(afsim_output PUBLIC nlohmann_json::nlohmann_json)
 afsim_layer(study DEPENDS output)
 target_link_libraries(afsim_study PUBLIC Threads::Threads)
 afsim_layer(figures DEPENDS output)
-afsim_layer(sweep DEPENDS figures study)
-afsim_layer(calibration DEPENDS sweep)
+afsim_layer(sweep DEPENDS study)
+afsim_layer(calibration DEPENDS sweep figures)
 target_link_libraries(afsim_calibration PRIVATE Ceres::ceres)
 # Under the sanitizers the library is compiled at -O1, so that the simulations the tests run stay
 # fast enough, except these files: they run for a negligible part of any test (parsing, output

@@ -7,6 +7,8 @@
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <sstream>
+#include <stdexcept>
 #include <thread>
 
 #include "afsim/figures/sobol_figure.hpp"
@@ -23,6 +25,47 @@
 namespace afsim::app {
 
 namespace {
+
+/// figures/sobol.{png,svg,gp} and sobol_<output>.dat for the chosen outputs; returns a warning
+/// (empty if none) when gnuplot is missing or fails (the tables are written all the same).
+std::string write_sobol_figure(const std::filesystem::path& out, const SensitivitySpec& spec,
+                               const std::vector<SensitivityRow>& rows,
+                               const std::vector<std::string>& figure_outputs,
+                               const SensitivityDrops& drops) {
+  if (figure_outputs.empty()) return {};
+  SobolFigureInputs fig;
+  for (const auto& r : spec.ranges) fig.keys.push_back(r.key);
+  fig.labels = sobol_parameter_labels(fig.keys);
+  fig.confidence = spec.confidence;
+  std::ostringstream design;
+  design << "N = " << spec.n << " base samples (" << spec.n * (spec.ranges.size() + 2)
+         << " runs), seed " << spec.seed;
+  if (drops.failed_runs > 0)
+    design << "; " << drops.failed_runs << " runs failed, " << drops.base_samples_used()
+           << " base samples used";
+  fig.design = design.str();
+  for (const auto& name : figure_outputs) {
+    const auto row = std::find_if(rows.begin(), rows.end(),
+                                  [&](const SensitivityRow& r) { return r.output == name; });
+    if (row == rows.end()) throw ConfigError("--figure: no index '" + name + "'");
+    SobolFigurePanel panel;
+    panel.output = row->output;
+    panel.unit = row->unit;
+    for (std::size_t i = 0; i < spec.ranges.size(); ++i) {
+      const auto& f = row->indices.first[i];
+      const auto& t = row->indices.total[i];
+      panel.bars.push_back({f.value, f.lo, f.hi, t.value, t.lo, t.hi});
+    }
+    fig.panels.push_back(std::move(panel));
+  }
+  try {
+    render_sobol_figure(out, fig);
+  } catch (const std::runtime_error& e) {
+    return std::string(e.what()) +
+           " (figures/sobol.png not drawn; sobol.csv and sobol.md are written)";
+  }
+  return {};
+}
 
 struct SensitivityCommand {
   ModelOptions model;
@@ -84,7 +127,9 @@ struct SensitivityCommand {
       return kSimulationFailure;
     }
     const auto rows = sensitivity_table(spec, r.records);
-    const std::string warning = write_sensitivity_outputs(
+    if (!no_figures) check_sensitivity_figure_outputs(figure);
+    write_sensitivity_outputs(p.out, spec, rows, drops);
+    const std::string warning = write_sobol_figure(
         p.out, spec, rows, no_figures ? std::vector<std::string>{} : figure, drops);
     if (!warning.empty()) std::cerr << "afsim: warning: " << warning << '\n';
     if (!quiet) {

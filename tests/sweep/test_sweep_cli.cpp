@@ -313,6 +313,46 @@ TEST_F(SweepCli, SensitivityWritesSobolTable) {
   EXPECT_TRUE(fs::exists(root_ / "sa" / "sobol.md"));
 }
 
+// The Sobol figure (drawn by the sensitivity command from figures/sobol_figure: sweep/ does not
+// stand on figures/): one panel's data per chosen output beside the tables; an unknown output is
+// refused before anything runs.
+TEST_F(SweepCli, SensitivityDrawsTheSobolFigureOfTheChosenOutputs) {
+  const std::vector<std::string> run = {"sensitivity",
+                                        "--range",
+                                        "heart.lv.E_active_mmHg_per_ml=2:3",
+                                        "--range",
+                                        "systemic.artery.R_mmHg_s_per_ml=0.5:1.0",
+                                        "--n",
+                                        "6",
+                                        "--bootstrap",
+                                        "50",
+                                        "--beats",
+                                        "3",
+                                        "--transient",
+                                        "2",
+                                        "--quiet"};
+  auto with_out = [&](std::vector<std::string> extra, const std::string& out) {
+    std::vector<std::string> a = run;
+    a.insert(a.end(), extra.begin(), extra.end());
+    a.push_back("--out");
+    a.push_back(path(out));
+    return a;
+  };
+  const auto r = afsim(with_out({"--figure", "SV", "--figure", "EF"}, "sa"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(root_ / "sa" / "sobol.csv"));
+  EXPECT_TRUE(fs::exists(root_ / "sa" / "figures" / "sobol.gp"));
+  const std::string sv = read_text(root_ / "sa" / "figures" / "sobol_SV.dat");
+  EXPECT_NE(sv.find("E_active"), std::string::npos) << sv;
+  EXPECT_TRUE(fs::exists(root_ / "sa" / "figures" / "sobol_EF.dat"));
+  EXPECT_FALSE(fs::exists(root_ / "sa" / "figures" / "sobol_CO.dat"));
+
+  const auto bad = afsim(with_out({"--figure", "sv"}, "sb"));
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--figure: no index 'sv'"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(root_ / "sb" / "sobol.csv"));
+}
+
 // Issue 24, item 2: a case whose heart does not eject (every per-beat index undefined) is a
 // failed case with its message, never an ok row of NaN.
 TEST_F(SweepCli, CaseWithoutAValidBeatFails) {

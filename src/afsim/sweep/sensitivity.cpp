@@ -8,7 +8,6 @@
 #include <sstream>
 
 #include "afsim/analysis/index_catalog.hpp"
-#include "afsim/figures/sobol_figure.hpp"
 #include "afsim/output/atomic_file.hpp"
 #include "afsim/sweep/cases_table.hpp"
 
@@ -172,46 +171,11 @@ std::string sensitivity_markdown(const SensitivitySpec& spec,
   return os.str();
 }
 
-std::string write_sensitivity_outputs(const std::filesystem::path& out, const SensitivitySpec& spec,
-                                      const std::vector<SensitivityRow>& rows,
-                                      const std::vector<std::string>& figure_outputs,
-                                      const SensitivityDrops& drops) {
-  check_sensitivity_figure_outputs(figure_outputs);
+void write_sensitivity_outputs(const std::filesystem::path& out, const SensitivitySpec& spec,
+                               const std::vector<SensitivityRow>& rows,
+                               const SensitivityDrops& drops) {
   write_files_atomically({{out / "sobol.csv", sensitivity_csv(spec, rows)},
                           {out / "sobol.md", sensitivity_markdown(spec, rows, drops)}});
-  if (figure_outputs.empty()) return {};
-  SobolFigureInputs fig;
-  for (const auto& r : spec.ranges) fig.keys.push_back(r.key);
-  fig.labels = sobol_parameter_labels(fig.keys);
-  fig.confidence = spec.confidence;
-  std::ostringstream design;
-  design << "N = " << spec.n << " base samples (" << spec.n * (spec.ranges.size() + 2)
-         << " runs), seed " << spec.seed;
-  if (drops.failed_runs > 0)
-    design << "; " << drops.failed_runs << " runs failed, " << drops.base_samples_used()
-           << " base samples used";
-  fig.design = design.str();
-  for (const auto& name : figure_outputs) {
-    const auto row = std::find_if(rows.begin(), rows.end(),
-                                  [&](const SensitivityRow& r) { return r.output == name; });
-    if (row == rows.end()) throw ConfigError("--figure: no index '" + name + "'");
-    SobolFigurePanel panel;
-    panel.output = row->output;
-    panel.unit = row->unit;
-    for (std::size_t i = 0; i < spec.ranges.size(); ++i) {
-      const auto& f = row->indices.first[i];
-      const auto& t = row->indices.total[i];
-      panel.bars.push_back({f.value, f.lo, f.hi, t.value, t.lo, t.hi});
-    }
-    fig.panels.push_back(std::move(panel));
-  }
-  try {
-    render_sobol_figure(out, fig);
-  } catch (const std::runtime_error& e) {
-    return std::string(e.what()) +
-           " (figures/sobol.png not drawn; sobol.csv and sobol.md are written)";
-  }
-  return {};
 }
 
 }  // namespace afsim

@@ -10,7 +10,8 @@
 //               runs failed and how many base samples that left out (and the first failure's
 //               message)
 //   figures/sobol.png, .svg (+ .gp, sobol_<output>.dat): bars of S1 and ST with their
-//               intervals for the chosen outputs (figures/sobol_figure.hpp, gnuplot)
+//               intervals for the chosen outputs (figures/sobol_figure.hpp, gnuplot; drawn
+//               by app/sensitivity_command.cpp)
 // A run that failed (a solver failure, no valid beat) drops its base sample from every index;
 // when fewer than two base samples are left there is no estimate (SensitivityDrops::no_estimate)
 // and the command writes no Sobol table.
@@ -77,12 +78,10 @@ std::string sensitivity_markdown(const SensitivitySpec& spec,
                                  const std::vector<SensitivityRow>& rows,
                                  const SensitivityDrops& drops = {});
 
-/// Writes sobol.csv, sobol.md and (figure_outputs not empty) figures/sobol.{png,svg,gp} with
-/// sobol_<output>.dat (figures/sobol_figure.hpp). Returns a warning (empty if none), e.g. when
-/// gnuplot is missing or fails (the tables are written all the same).
-std::string write_sensitivity_outputs(const std::filesystem::path& out, const SensitivitySpec& spec,
-                                      const std::vector<SensitivityRow>& rows,
-                                      const std::vector<std::string>& figure_outputs,
-                                      const SensitivityDrops& drops = {});
+/// Writes sobol.csv and sobol.md (the figure, figures/sobol_figure.hpp, is drawn by the caller:
+/// figures/ and sweep/ stand side by side, and `afsim sensitivity` joins them).
+void write_sensitivity_outputs(const std::filesystem::path& out, const SensitivitySpec& spec,
+                               const std::vector<SensitivityRow>& rows,
+                               const SensitivityDrops& drops = {});
 
 }  // namespace afsim
