@@ -196,7 +196,7 @@ target_link_libraries(afsim_output PUBLIC nlohmann_json::nlohmann_json)
 afsim_layer(study DEPENDS output)
 target_link_libraries(afsim_study PUBLIC Threads::Threads)
 afsim_layer(figures DEPENDS output)
-afsim_layer(sweep DEPENDS study)
+afsim_layer(sweep DEPENDS output)
 afsim_layer(calibration DEPENDS sweep figures)
 target_link_libraries(afsim_calibration PRIVATE Ceres::ceres)
 # Under the sanitizers the library is compiled at -O1, so that the simulations the tests run stay
@@ -219,7 +219,7 @@ file(WRITE "${CMAKE_BINARY_DIR}/generated/afsim_layers.txt"
 # afsim_core: the whole library, for the programs (app/, python/, bench/, tests/, fuzz/), and
 # afsim::afsim for a project that uses the installed library (find_package(afsim)).
 add_library(afsim_core INTERFACE)
-target_link_libraries(afsim_core INTERFACE afsim_calibration)
+target_link_libraries(afsim_core INTERFACE afsim_calibration afsim_study)
 add_library(afsim::afsim ALIAS afsim_core)
 
 # MPI (Debian libopenmpi-dev, openmpi-bin): `mpirun -n K afsim sweep ...` spreads the cases of a

@@ -125,11 +125,22 @@ class CliKills : public afsim::testing_support::TempDirFixture {
       a.insert(a.end(), {"--out", out.string()});
       return a;
     };
-    const auto t0 = std::chrono::steady_clock::now();
-    const auto full = run_afsim(with_out(reference), root_);
-    const double wall =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    auto timed = [&](const fs::path& out, double& wall_s) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const auto r = run_afsim(with_out(out), root_);
+      wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      return r;
+    };
+    double wall = 0;
+    const auto full = timed(reference, wall);
     EXPECT_EQ(full.exit_code, 0) << full.err;
+    // The moments scale with the fastest of three uninterrupted runs: one slow run (a cold
+    // start while other tests load the machine) would put most kills after the command ended.
+    for (int k = 0; k < 2; ++k) {
+      double again = 0;
+      EXPECT_EQ(timed(root_ / ("timing-" + std::to_string(k)), again).exit_code, 0);
+      wall = std::min(wall, again);
+    }
     for (const auto& f : files_under(reference)) EXPECT_FALSE(hidden(f)) << f;
 
     std::mt19937_64 rng(seed);
