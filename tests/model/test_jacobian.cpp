@@ -108,20 +108,36 @@ TEST(AnalyticJacobian, MatchesFiniteDifferencesAlongARun) {
 namespace afsim {
 namespace {
 
+/// A preset's circulation, its first beat, and a state in the middle of the cycle (LV 120 ml,
+/// aortic and mitral leaflets part open) for the checks at fixed y.
+struct FirstBeat {
+  explicit FirstBeat(const char* preset)
+      : params(load_parameters([preset] {
+          ConfigRequest r;
+          r.preset = preset;
+          return r;
+        }())),
+        circulation(params),
+        beat(BeatSchedule(params, make_rr_generator(params.rhythm, 3, 0)).next()),
+        y(circulation.initial_state()) {
+    y[state::V_lv] = 120;
+    y[state::theta_ao] = 0.6;
+    y[state::theta_mi] = 0.4;
+  }
+  Parameters params;
+  Circulation circulation;
+  Beat beat;
+  State y;
+};
+
 TEST(AnalyticTimeDerivative, MatchesFiniteDifferencesInTimeOverTheCycle) {
   // df/dt at fixed y against a central difference in t, through contraction, relaxation and
   // (NSR) the atrial bump, where de/dt is largest; at rest (e constant) it is exactly 0.
   for (const char* preset : {"anselmino2015-af", "nsr"}) {
-    ConfigRequest req;
-    req.preset = preset;
-    const Parameters p = load_parameters(req);
-    const Circulation c(p);
-    BeatSchedule sched(p, make_rr_generator(p.rhythm, 3, 0));
-    const Beat b = sched.next();
-    State y = c.initial_state();
-    y[state::V_lv] = 120;
-    y[state::theta_ao] = 0.6;
-    y[state::theta_mi] = 0.4;
+    const FirstBeat fb(preset);
+    const Circulation& c = fb.circulation;
+    const Beat& b = fb.beat;
+    const State& y = fb.y;
     using L = LeafletState;
     const std::array<L, kValveCount> lf = {L::free, L::free, L::free, L::free};
     for (int k = 0; k < 200; ++k) {
@@ -148,16 +164,10 @@ TEST(Linearisation, IsTheThreeSeparateEvaluationsBitForBit) {
   // algebraic quantities of f, J and df/dt: the same numbers as the three calls, exactly, over
   // the cycle, with leaflets free and held, for AF (passive atria) and NSR (atrial bumps).
   for (const char* preset : {"anselmino2015-af", "nsr"}) {
-    ConfigRequest req;
-    req.preset = preset;
-    const Parameters p = load_parameters(req);
-    const Circulation c(p);
-    BeatSchedule sched(p, make_rr_generator(p.rhythm, 3, 0));
-    const Beat b = sched.next();
-    State y = c.initial_state();
-    y[state::V_lv] = 120;
-    y[state::theta_ao] = 0.6;
-    y[state::theta_mi] = 0.4;
+    const FirstBeat fb(preset);
+    const Circulation& c = fb.circulation;
+    const Beat& b = fb.beat;
+    const State& y = fb.y;
     using L = LeafletState;
     for (const std::array<L, kValveCount>& lf :
          {std::array<L, kValveCount>{L::free, L::free, L::free, L::free},
