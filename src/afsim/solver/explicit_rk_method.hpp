@@ -19,12 +19,10 @@
 //   y(theta) = r1 + theta (r2 + (1 - theta) (r3 + theta (r4 + (1 - theta) r5)))
 //   r1 = y0, r2 = y1 - y0, r3 = h k1 - r2, r4 = r2 - h k7 - r3,
 //   r5 = h (d1 k1 + d3 k3 + d4 k4 + d5 k5 + d6 k6 + d7 k7)
-// Step-size control (dopri5.f DOPCOR, Lund stabilisation, Sec. IV.2): with the weighted RMS norm
-// err of one_step_method.hpp,
-//   fac11 = err^(0.2 - 0.75 beta), fac = clamp(fac11 / err_old^beta / safe, 1/fac2, 1/fac1),
-//   h_new = h / fac;  beta = 0.04, safe = 0.9, fac1 = 0.2, fac2 = 10, err_old >= 1e-4.
-//   A rejected step retries with h / min(1/fac1, fac11 / safe) (no PI term); the step accepted
-//   right after a rejection may not propose a larger step than it took.
+// Step-size control (dopri5.f DOPCOR, Lund stabilisation, Sec. IV.2): PiController<5> of
+// step_size_control.hpp on the weighted RMS norm err of one_step_method.hpp (fac1 = 0.2,
+// fac2 = 10, beta = 0.04, safe = 0.9, err_old >= 1e-4; a rejected step retries without the
+// PI term); the step accepted right after a rejection may not propose a larger step than it took.
 // First step (h_initial_s == 0): dopri5.f's HINIT (one extra evaluation of f).
 // Stiffness detection (dopri5.f, Sec. IV.2): h |lambda| ~ h ||k7 - k6|| / ||y1 - y6|| (both stages
 // are at t + h); the stability boundary of DP5 on the negative real axis is ~3.3, and dopri5.f
@@ -59,6 +57,7 @@
 #include <cstdint>
 
 #include "afsim/solver/one_step_method.hpp"
+#include "afsim/solver/step_size_control.hpp"
 
 namespace afsim {
 
@@ -154,12 +153,6 @@ class ExplicitRkMethod {
                 "FSAL and the stiffness estimate need stages 6 and 7 at t + h");
 
  public:
-  // Controller constants of dopri5.f (WORK(2..5) defaults).
-  static constexpr double kSafety = 0.9;
-  static constexpr double kFacMin = 0.2;   ///< fac1: h_new / h >= 0.2
-  static constexpr double kFacMax = 10.0;  ///< fac2: h_new / h <= 10
-  static constexpr double kBeta = 0.04;    ///< Lund stabilisation exponent
-
   explicit ExplicitRkMethod(const OneStepSettings<N>& settings) : settings_(settings) {}
 
   /// Start (or restart after an event) at (t, y): f is recomputed at the next step, the PI
@@ -170,7 +163,7 @@ class ExplicitRkMethod {
     h_last_ = 0;
     std::copy(y, y + N, y_.begin());
     k1_valid_ = false;
-    err_old_ = 1e-4;
+    controller_.reset();
     accepted_since_reset_ = 0;
     // Dense output on the empty step [t, t]: the constant y.
     for (std::size_t i = 0; i < N; ++i) {
@@ -242,12 +235,8 @@ class ExplicitRkMethod {
       // k7 and y1 are tested because a non-finite value there may leave err finite (inf/inf).
       const bool finite = std::isfinite(err) && all_finite(y1_) && all_finite(k_[6]);
       if (finite) last_error_norm_ = err;
-      const double fac11 = finite ? std::pow(err, 0.2 - 0.75 * kBeta) : 0.0;
       if (finite && err <= 1.0) {
-        double fac = fac11 / std::pow(err_old_, kBeta);
-        fac = std::clamp(fac / kSafety, 1.0 / kFacMax, 1.0 / kFacMin);
-        double h_new = h / fac;
-        err_old_ = std::max(err, 1e-4);
+        double h_new = controller_.accepted(err, h);
         ++counters_.accepted_steps;
         ++accepted_since_reset_;
         detect_stiffness(h);
@@ -268,7 +257,7 @@ class ExplicitRkMethod {
         settings_.rejection_observer->rejected(
             {t_, h, finite ? err : HUGE_VAL, accepted_since_reset_});
       rejected_before = true;
-      h_proposed_ = finite ? h / std::min(1.0 / kFacMin, fac11 / kSafety) : h * kFacMin;
+      h_proposed_ = controller_.rejected(err, finite, h);
       if (++rejections > settings_.max_rejections_per_step) {
         return finite ? StepStatus::too_many_rejections : StepStatus::non_finite;
       }
@@ -401,7 +390,7 @@ class ExplicitRkMethod {
   double t_prev_ = 0;
   double h_last_ = 0;      ///< size of the last accepted step (dense output)
   double h_proposed_ = 0;  ///< 0: none yet
-  double err_old_ = 1e-4;  ///< error norm of the last accepted step (PI term)
+  PiController<5> controller_{};
   double stiffness_ratio_ = 0;
   double last_error_norm_ = 0;
   bool k1_valid_ = false;

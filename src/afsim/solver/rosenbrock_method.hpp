@@ -22,12 +22,10 @@
 // Dense output on [t0, t0 + h] (rodas.f's CONTRO, order 3), s = (t - t0) / h:
 //   y(t) = (1 - s) y0 + s (y1 + (1 - s) (q1 + s q2)),   q_k = sum_{j<=5} D_kj U_j.
 //
-// Step control (rodas.f): err = error_norm (weighted RMS of U_6, one_step_method.hpp);
-// fac = clamp(err^(1/4) / 0.9, 1/6, 5), h_new = h / fac (so 0.2 <= h_new / h <= 6). An
-// accepted step (err <= 1) after an earlier accepted one also applies Gustafsson's predictive
-// controller, fac_G = (h_acc / h) (err^2 / err_acc)^(1/4) / 0.9 (same clamp), fac = max(fac,
-// fac_G), with h_acc, err_acc = max(0.01, err) of the previous accepted step; right after a
-// rejection the step does not grow. A rejected step is retried from (t0, y0) with h_new and
+// Step control (rodas.f): err = error_norm (weighted RMS of U_6, one_step_method.hpp), and
+// PredictiveController<embedded order> of step_size_control.hpp (Gustafsson's, rodas.f's
+// constants: 0.2 <= h_new / h <= 6); right after a rejection the step does not grow.
+// A rejected step is retried from (t0, y0) with h_new and
 // the same Jacobian (only I / (gamma h) - J is refactored). A singular matrix halves h (five
 // times at most, as rodas.f). A step attempt whose stages are not finite (f overflowed at a
 // trial state) is rejected with the largest reduction, 1/5.
@@ -70,6 +68,7 @@
 #include "afsim/solver/one_step_method.hpp"
 #include "afsim/solver/rosenbrock_tableaus.hpp"
 #include "afsim/solver/sparse_newton_matrix.hpp"
+#include "afsim/solver/step_size_control.hpp"
 
 namespace afsim {
 
@@ -85,11 +84,7 @@ class RosenbrockMethod {
   static constexpr const auto& kTab = Method::tableau;
   static constexpr std::size_t kStages = std::remove_cvref_t<decltype(kTab)>::stages;
   static constexpr std::size_t kDense = std::remove_cvref_t<decltype(kTab)>::dense_terms;
-  static constexpr double kSafety = 0.9;        // rodas.f SAFE
-  static constexpr double kFacMax = 5.0;        // rodas.f FAC1 = 1 / 0.2: h_new >= h / 5
-  static constexpr double kFacMin = 1.0 / 6.0;  // rodas.f FAC2 = 1 / 6:   h_new <= 6 h
-  static constexpr double kErrAccMin = 1e-2;    // rodas.f ERRACC = MAX(1.0D-2, ERR)
-  static constexpr int kMaxSingular = 5;        // rodas.f NSING.GE.5
+  static constexpr int kMaxSingular = 5;  // rodas.f NSING.GE.5
 
  public:
   explicit RosenbrockMethod(const OneStepSettings<N>& settings) : settings_(settings) {}
@@ -104,7 +99,7 @@ class RosenbrockMethod {
     h_last_ = 0;
     std::copy(y, y + N, y_.begin());
     y0_ = y_;
-    have_history_ = false;
+    controller_.reset();
     accepted_since_reset_ = 0;
   }
 
@@ -151,19 +146,8 @@ class RosenbrockMethod {
       }
       const double err = attempt(sys, h_step);
       const bool finite = std::isfinite(err) && all_finite(y_new_);
-      constexpr double q = 1.0 / (kTab.embedded_order + 1);
-      double fac = finite ? std::clamp(std::pow(err, q) / kSafety, kFacMin, kFacMax) : kFacMax;
-      double h_new = h_step / fac;
       if (finite && err <= 1.0) {
-        if (have_history_) {  // Gustafsson's predictive controller
-          const double fac_g = std::clamp(
-              (h_acc_ / h_step) * std::pow(err * err / err_acc_, q) / kSafety, kFacMin, kFacMax);
-          fac = std::max(fac, fac_g);
-          h_new = h_step / fac;
-        }
-        h_acc_ = h_step;
-        err_acc_ = std::max(kErrAccMin, err);
-        have_history_ = true;
+        double h_new = controller_.accepted(err, h_step);
         accept(h_step, reaches ? t_limit : t_ + h_step);
         if (reaches && h_new >= h_step) h_new = std::max(h_new, h);
         if (settings_.h_max_s > 0) h_new = std::min(h_new, settings_.h_max_s);
@@ -179,7 +163,7 @@ class RosenbrockMethod {
             {t_, h_step, finite ? err : HUGE_VAL, accepted_since_reset_});
       rejected = true;
       failed_non_finite = !finite;
-      h = h_new;
+      h = controller_.rejected(err, finite, h_step);
       if (++rejections > settings_.max_rejections_per_step) {
         h_ = h;
         return failed_non_finite ? StepStatus::non_finite : StepStatus::too_many_rejections;
@@ -320,9 +304,7 @@ class RosenbrockMethod {
   double t_prev_ = 0;
   double h_ = 0;       // proposed next step (0: none yet)
   double h_last_ = 0;  // length of the last accepted step (0: none since reset)
-  double h_acc_ = 0;
-  double err_acc_ = 0;
-  bool have_history_ = false;
+  PredictiveController<kTab.embedded_order> controller_{};
   std::int64_t accepted_since_reset_ = 0;
   std::array<double, N> y_{};
   std::array<double, N> y0_{};  // state at t_prev_ (dense output)
