@@ -228,14 +228,18 @@ TEST_F(CalibrationFit, AFailedEvaluationIsAFailedStepAndTheFitGoesOn) {
   // the lower bound, 1 deg, there. Ceres shrinks the step and finds the angle that meets it.
   const FitResult r = fit_calibration(mitral_angle_case(root_, "upper = 89\n"));
   ASSERT_GE(r.failed_evaluations, 1u);
+  // The first failure is at the bound; a shrunk step may still land below 5 deg (how close
+  // depends on the solver's last digits), and is refused the same way.
   std::size_t failed = 0;
   for (const auto& h : r.history)
     if (!h.evaluation.ok) {
-      ++failed;
       EXPECT_TRUE(h.evaluation.residuals.empty());
-      EXPECT_NE(h.evaluation.error.find("cal.toml: at valves.mitral.theta_max_deg = 1: "),
-                std::string::npos)
+      EXPECT_NE(
+          h.evaluation.error.find(failed == 0 ? "cal.toml: at valves.mitral.theta_max_deg = 1: "
+                                              : "cal.toml: at valves.mitral.theta_max_deg = "),
+          std::string::npos)
           << h.evaluation.error;
+      ++failed;
       EXPECT_NE(h.evaluation.error.find("must be below theta_max_deg"), std::string::npos)
           << h.evaluation.error;
     }

@@ -23,7 +23,7 @@
 // step_size_control.hpp on the weighted RMS norm err of one_step_method.hpp (fac1 = 0.2,
 // fac2 = 10, beta = 0.04, safe = 0.9, err_old >= 1e-4; a rejected step retries without the
 // PI term); the step accepted right after a rejection may not propose a larger step than it took.
-// First step (h_initial_s == 0): dopri5.f's HINIT (one extra evaluation of f).
+// First step (h_initial_s == 0): dopri5.f's HINIT (initial_step.hpp, one extra evaluation of f).
 // Stiffness detection (dopri5.f, Sec. IV.2): h |lambda| ~ h ||k7 - k6|| / ||y1 - y6|| (both stages
 // are at t + h); the stability boundary of DP5 on the negative real axis is ~3.3, and dopri5.f
 // flags h |lambda| > 3.25. Every accepted step is tested (dopri5.f tests every 1000th step, then
@@ -56,6 +56,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "afsim/solver/initial_step.hpp"
 #include "afsim/solver/one_step_method.hpp"
 #include "afsim/solver/step_size_control.hpp"
 
@@ -188,7 +189,13 @@ class ExplicitRkMethod {
       // dopri5.f bounds HINIT by HMAX (default XEND - X); here by both.
       const double h_bound =
           settings_.h_max_s > 0 ? std::min(settings_.h_max_s, t_limit - t_) : t_limit - t_;
-      h_proposed_ = settings_.h_initial_s > 0 ? settings_.h_initial_s : initial_step(sys, h_bound);
+      if (settings_.h_initial_s > 0) {
+        h_proposed_ = settings_.h_initial_s;
+      } else {
+        h_proposed_ = initial_step_estimate<N>(sys, t_, y_, k_[0], settings_.rtol, settings_.atol,
+                                               5, h_bound, ys_, k_[1]);
+        ++counters_.rhs_evaluations;
+      }
       if (!std::isfinite(h_proposed_)) return StepStatus::non_finite;
     }
     if (settings_.h_max_s > 0) h_proposed_ = std::min(h_proposed_, settings_.h_max_s);
@@ -246,10 +253,7 @@ class ExplicitRkMethod {
         t_prev_ = t_;
         t_ = t_new;
         h_last_ = h;
-        if (last && h < h_ctrl && h_new >= h) h_new = std::max(h_new, h_ctrl);
-        if (rejected_before) h_new = std::min(h_new, std::max(h, h_ctrl));
-        if (settings_.h_max_s > 0) h_new = std::min(h_new, settings_.h_max_s);
-        h_proposed_ = h_new;
+        h_proposed_ = bounded_proposal(h_new, h, h_ctrl, last, rejected_before, settings_.h_max_s);
         return StepStatus::accepted;
       }
       ++counters_.rejected_steps;
@@ -340,34 +344,6 @@ class ExplicitRkMethod {
         }
       }
     }
-  }
-
-  // dopri5.f HINIT with IORD = 5: h ~ 0.01 ||y|| / ||f||, refined by one explicit Euler step
-  // so that h^5 max(||f||, ||f'||) = 0.01. Its norms are weighted 2-norms (not RMS), as there.
-  template <OdeSystem S>
-  double initial_step(S& sys, double h_max) {
-    double dnf = 0;
-    double dny = 0;
-    for (std::size_t i = 0; i < N; ++i) {
-      const double sk = settings_.atol[i] + settings_.rtol * std::fabs(y_[i]);
-      dnf += (k_[0][i] / sk) * (k_[0][i] / sk);
-      dny += (y_[i] / sk) * (y_[i] / sk);
-    }
-    double h = (dnf <= 1e-10 || dny <= 1e-10) ? 1e-6 : std::sqrt(dny / dnf) * 0.01;
-    h = std::min(h, h_max);
-    for (std::size_t i = 0; i < N; ++i) ys_[i] = y_[i] + h * k_[0][i];
-    sys.rhs(t_ + h, ys_.data(), k_[1].data());
-    ++counters_.rhs_evaluations;
-    double der2 = 0;
-    for (std::size_t i = 0; i < N; ++i) {
-      const double sk = settings_.atol[i] + settings_.rtol * std::fabs(y_[i]);
-      const double d = (k_[1][i] - k_[0][i]) / sk;
-      der2 += d * d;
-    }
-    der2 = std::sqrt(der2) / h;
-    const double der12 = std::max(std::fabs(der2), std::sqrt(dnf));
-    const double h1 = der12 <= 1e-15 ? std::max(1e-6, h * 1e-3) : std::pow(0.01 / der12, 0.2);
-    return std::min({100 * h, h1, h_max});
   }
 
   void detect_stiffness(double h) {

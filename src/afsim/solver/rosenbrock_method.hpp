@@ -24,7 +24,8 @@
 //
 // Step control (rodas.f): err = error_norm (weighted RMS of U_6, one_step_method.hpp), and
 // PredictiveController<embedded order> of step_size_control.hpp (Gustafsson's, rodas.f's
-// constants: 0.2 <= h_new / h <= 6); right after a rejection the step does not grow.
+// constants: 0.2 <= h_new / h <= 6), its proposals bounded by bounded_proposal() there (after a
+// rejection no growth beyond the step asked; not shrunk by a landing on t_limit; h_max).
 // A rejected step is retried from (t0, y0) with h_new and
 // the same Jacobian (only I / (gamma h) - J is refactored). A singular matrix halves h (five
 // times at most, as rodas.f). A step attempt whose stages are not finite (f overflowed at a
@@ -33,8 +34,8 @@
 // the step proposed after such a truncated step is the controller's proposal from before the
 // truncation (rodas.f's HOPT), or larger if the truncated step's error allows it, or smaller
 // if that error asks for a step shorter than the truncated one.
-// First step: settings.h_initial_s, else Hairer's starting step estimate (HINIT of dopri5.f,
-// Hairer, Norsett & Wanner, Solving ODE I, Sec. II.4), which costs one extra f evaluation.
+// First step: settings.h_initial_s, else dopri5.f's HINIT with the method's order
+// (initial_step.hpp, shared with ExplicitRkMethod), which costs one extra f evaluation.
 //
 // Linear algebra: fixed size, no heap. NewtonMatrix is one of
 //   StaticSparseNewtonMatrix<N, Pattern>  a Jacobian pattern known when compiling (the
@@ -65,6 +66,7 @@
 
 #include "afsim/solver/dense_lu_newton_matrix.hpp"
 #include "afsim/solver/eigen_newton_matrix.hpp"
+#include "afsim/solver/initial_step.hpp"
 #include "afsim/solver/one_step_method.hpp"
 #include "afsim/solver/rosenbrock_tableaus.hpp"
 #include "afsim/solver/sparse_newton_matrix.hpp"
@@ -119,9 +121,19 @@ class RosenbrockMethod {
     ++counters_.jacobian_evaluations;
     if (!all_finite(f0_) || !all_finite(jac_) || !all_finite(ft_)) return StepStatus::non_finite;
 
-    double h =
-        h_ > 0 ? h_
-               : (settings_.h_initial_s > 0 ? settings_.h_initial_s : initial_step(sys, t_limit));
+    double h = h_;
+    if (!(h > 0)) {
+      if (settings_.h_initial_s > 0) {
+        h = settings_.h_initial_s;
+      } else {
+        const double h_bound =
+            settings_.h_max_s > 0 ? std::min(settings_.h_max_s, t_limit - t_) : t_limit - t_;
+        h = initial_step_estimate<N>(sys, t_, y_, f0_, settings_.rtol, settings_.atol, kTab.order,
+                                     h_bound, arg_, fi_);
+        ++counters_.rhs_evaluations;
+        if (!std::isfinite(h)) return StepStatus::non_finite;
+      }
+    }
     if (settings_.h_max_s > 0) h = std::min(h, settings_.h_max_s);
     bool rejected = false;
     bool failed_non_finite = false;
@@ -147,12 +159,9 @@ class RosenbrockMethod {
       const double err = attempt(sys, h_step);
       const bool finite = std::isfinite(err) && all_finite(y_new_);
       if (finite && err <= 1.0) {
-        double h_new = controller_.accepted(err, h_step);
+        const double h_new = controller_.accepted(err, h_step);
         accept(h_step, reaches ? t_limit : t_ + h_step);
-        if (reaches && h_new >= h_step) h_new = std::max(h_new, h);
-        if (settings_.h_max_s > 0) h_new = std::min(h_new, settings_.h_max_s);
-        if (rejected) h_new = std::min(h_new, h_step);
-        h_ = h_new;
+        h_ = bounded_proposal(h_new, h_step, h, reaches, rejected, settings_.h_max_s);
         ++counters_.accepted_steps;
         ++accepted_since_reset_;
         return StepStatus::accepted;
@@ -262,40 +271,6 @@ class RosenbrockMethod {
     t_prev_ = t_;
     t_ = t_end;
     h_last_ = h_step;
-  }
-
-  /// HINIT of dopri5.f: h0 from |y0| / |f0|, then h1 from the change of f over an explicit
-  /// Euler step of h0, h = min(100 h0, h1), bounded by h_max and the distance to t_limit.
-  template <class Sys>
-  double initial_step(Sys& sys, double t_limit) {
-    double d0 = 0, d1 = 0;
-    for (std::size_t k = 0; k < N; ++k) {
-      const double sk = settings_.atol[k] + settings_.rtol * std::fabs(y_[k]);
-      d0 += (y_[k] / sk) * (y_[k] / sk);
-      d1 += (f0_[k] / sk) * (f0_[k] / sk);
-    }
-    d0 = std::sqrt(d0 / static_cast<double>(N));
-    d1 = std::sqrt(d1 / static_cast<double>(N));
-    double h0 = (d0 < 1e-5 || d1 < 1e-5) ? 1e-6 : 0.01 * d0 / d1;
-    h0 = std::min(h0, t_limit - t_);
-    if (settings_.h_max_s > 0) h0 = std::min(h0, settings_.h_max_s);
-    for (std::size_t k = 0; k < N; ++k) arg_[k] = y_[k] + h0 * f0_[k];
-    sys.rhs(t_ + h0, arg_.data(), fi_.data());
-    ++counters_.rhs_evaluations;
-    double d2 = 0;
-    for (std::size_t k = 0; k < N; ++k) {
-      const double sk = settings_.atol[k] + settings_.rtol * std::fabs(y_[k]);
-      const double r = (fi_[k] - f0_[k]) / sk;
-      d2 += r * r;
-    }
-    d2 = std::sqrt(d2 / static_cast<double>(N)) / h0;
-    const double dm = std::max(d1, d2);
-    const double h1 = (dm <= 1e-15 || !std::isfinite(dm))
-                          ? std::max(1e-6, h0 * 1e-3)
-                          : std::pow(0.01 / dm, 1.0 / (kTab.embedded_order + 1));
-    double h = std::min(100 * h0, h1);
-    if (settings_.h_max_s > 0) h = std::min(h, settings_.h_max_s);
-    return h;
   }
 
   OneStepSettings<N> settings_;

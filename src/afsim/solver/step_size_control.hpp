@@ -29,10 +29,10 @@ namespace afsim {
 template <int EmbeddedOrder>
 class PredictiveController {
  public:
-  static constexpr double kSafety = 0.9;           // rodas.f SAFE
-  static constexpr double kMaxShrink = 5.0;        // rodas.f FAC1: h_new >= h / 5
-  static constexpr double kMaxGrowth = 6.0;        // rodas.f FAC2 = 1 / 6: h_new <= 6 h
-  static constexpr double kErrAccMin = 1e-2;       // rodas.f ERRACC = MAX(1.0D-2, ERR)
+  static constexpr double kSafety = 0.9;      // rodas.f SAFE
+  static constexpr double kMaxShrink = 5.0;   // rodas.f FAC1: h_new >= h / 5
+  static constexpr double kMaxGrowth = 6.0;   // rodas.f FAC2 = 1 / 6: h_new <= 6 h
+  static constexpr double kErrAccMin = 1e-2;  // rodas.f ERRACC = MAX(1.0D-2, ERR)
   static constexpr double kExponent = 1.0 / (EmbeddedOrder + 1);
 
   void reset() { have_history_ = false; }
