@@ -120,6 +120,15 @@ if(Python3_Interpreter_FOUND AND NOT AFSIM_SANITIZE)
     "drifted-numbers.md:6: quotes 9.99, run r gives 1.00.*prints: hr_bpm = 60.0  # bpm.*2 problems")
 endif()
 
+# The diagnostic patches of bench/diagnostics (BENCHMARKS.md) still apply to the code they
+# instrument: a change of those lines must refresh them. Needs a git work tree (not an archive).
+find_program(AFSIM_GIT git)
+if(AFSIM_GIT AND EXISTS "${CMAKE_SOURCE_DIR}/.git" AND NOT AFSIM_SANITIZE)
+  add_test(NAME bench_diagnostic_patches_apply COMMAND "${AFSIM_GIT}" -C "${CMAKE_SOURCE_DIR}"
+    apply --check bench/diagnostics/exact-local-quadrature.patch bench/diagnostics/step-log.patch)
+  set_tests_properties(bench_diagnostic_patches_apply PROPERTIES LABELS docs)
+endif()
+
 # Installing (docs/install.md): the installed program and a find_package(afsim) consumer
 # (examples/cpp), and the Debian packages of CPack. Label install; each works in its own
 # temporary directory. Not in the sanitizer build: what is installed is the normal build (an
