@@ -306,23 +306,41 @@ TEST(BeatRecorderPairing, AngleClosureUsesLeafletArrivalsAndIgnoresFlowZeros) {
   }
 }
 
-TEST(BeatRecorderPairing, WithoutAMitralClosureInBetweenTheEarlierOneIsReused) {
-  // What the code does when the mitral valve does not close between two ejections (no
-  // filling in RR_0): last_mitral_closure_ is never cleared, so "following" pairs beat 0 with
-  // the closure before its own opening (0.02, V 120), SV_0 = 120 - 50 = 70, the same as
-  // "preceding". This is the literal rule (the last mitral closure before the next opening).
-  Feed f(ClosureDefinition::flow, EndDiastolePairing::following);
-  f.begin(0.0, 1.0);
-  f.mitral_flow_ends(0.02, lv(120));
-  f.aortic_opens(0.05);
-  f.aortic_flow_ends(0.35, lv(50, 95));
-  f.end();
-  f.begin(1.0, 1.0);
-  f.aortic_opens(1.05);
-  ASSERT_EQ(f.done.size(), 1u);
-  ASSERT_TRUE(f.done[0].has_end_diastole);
-  expect_snapshot(f.done[0].end_diastole, 0.02, 120, "ED reused");
-  EXPECT_EQ(idx(compute_beat_indexes(f.done[0], kV0), Index::SV), 70.0);
+TEST(BeatRecorderPairing, WithoutAMitralClosureInBetweenTheBeatHasNoEndDiastole) {
+  // The mitral valve does not close between two ejections (no filling ended in RR_0). The
+  // closure at 0.02 (V 120) ended the filling before beat 0's own opening and is used there
+  // once: "following" gives beat 0 no end-diastole (its SV is undefined, not 120 - 50 from an
+  // earlier filling); "preceding" pairs beat 0 with it (SV_0 = 70) and beat 1 with none.
+  for (const auto pairing : {EndDiastolePairing::following, EndDiastolePairing::preceding}) {
+    Feed f(ClosureDefinition::flow, pairing);
+    f.begin(0.0, 1.0);
+    f.mitral_flow_ends(0.02, lv(120));
+    f.aortic_opens(0.05);
+    f.aortic_flow_ends(0.35, lv(50, 95));
+    f.end();
+    f.begin(1.0, 1.0);
+    f.aortic_opens(1.05);
+    f.aortic_flow_ends(1.35, lv(45, 95));
+    f.end();
+    f.begin(2.0, 1.0);
+    f.mitral_flow_ends(2.02, lv(118));
+    f.aortic_opens(2.05);
+    ASSERT_EQ(f.done.size(), 2u);
+    EXPECT_TRUE(f.done[0].has_end_systole);
+    EXPECT_TRUE(f.done[1].has_end_systole);
+    if (pairing == EndDiastolePairing::following) {
+      EXPECT_FALSE(f.done[0].has_end_diastole);
+      EXPECT_TRUE(std::isnan(idx(compute_beat_indexes(f.done[0], kV0), Index::SV)));
+      ASSERT_TRUE(f.done[1].has_end_diastole);
+      expect_snapshot(f.done[1].end_diastole, 2.02, 118, "ED of beat 1 (following)");
+      EXPECT_EQ(idx(compute_beat_indexes(f.done[1], kV0), Index::SV), 73.0);
+    } else {
+      ASSERT_TRUE(f.done[0].has_end_diastole);
+      expect_snapshot(f.done[0].end_diastole, 0.02, 120, "ED of beat 0 (preceding)");
+      EXPECT_EQ(idx(compute_beat_indexes(f.done[0], kV0), Index::SV), 70.0);
+      EXPECT_FALSE(f.done[1].has_end_diastole);
+    }
+  }
 }
 
 // ---------------------------------------------------------------------------------------------

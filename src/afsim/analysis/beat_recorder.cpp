@@ -109,6 +109,9 @@ void BeatRecorder::events(const int* r, double t_s, const double* y, const Algeb
       current_.end_diastole = last_mitral_closure_;
       current_.has_end_diastole = has_mitral_closure_;
     }
+    // A closure ends one filling: the next opening needs a closure of its own (without one,
+    // the filling it would end did not end with a closure, and that beat has no end-diastole).
+    has_mitral_closure_ = false;
     if (ejection_ == Ejection::of_awaiting_beat) awaiting_done = true;
     ejection_ = Ejection::of_current_beat;
   } else if (ao < 0 && by_flow) {
