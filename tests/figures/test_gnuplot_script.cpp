@@ -49,6 +49,32 @@ TEST(GnuplotScript, HeartRatesAndColumnNames) {
   EXPECT_EQ(column_with_unit("_x"), "_x");
 }
 
+TEST(GnuplotScript, MultiplotLoopsOverBothFormatsAfterItsDefinitions) {
+  const std::string s =
+      multiplot_start("f", "a test", {"f.dat"}, {640, 480}, "by me", "g(x) = 2 * x\n");
+  EXPECT_EQ(s.rfind(script_header("f", "a test", {"f.dat"}, "by me") + "\n", 0), 0u);
+  EXPECT_EQ(s.substr(script_header("f", "a test", {"f.dat"}, "by me").size() + 1),
+            "# `replot` cannot repeat a multiplot, so the figure is drawn once per output "
+            "format.\ng(x) = 2 * x\ndo for [fmt in 'png svg'] {\nif (fmt eq 'png') {\n" +
+                png_terminal("f", {640, 480}) + "} else {\n" + svg_terminal("f", {640, 480}) +
+                "}\n");
+  EXPECT_EQ(std::string(kMultiplotEnd), "unset multiplot\nset output\n}\n");
+}
+
+TEST(GnuplotScript, IndexPanelsLabelTheirAxesAndKeepTheKeyAwayFromTheTrend) {
+  const IndexPanel p{"SW", "fig4c_sw", "SW", "stroke work"};
+  EXPECT_EQ(panel_ylabel(p, "mmHg ml"), "SW [mmHg ml]");
+  EXPECT_EQ(panel_ylabel(p, "a_b"), "SW [a\\_b]");
+  EXPECT_EQ(key_away_from_trend(true),
+            "set key inside top right Left reverse\nset offsets 0, 0, graph 0.30, graph 0.05\n");
+  EXPECT_EQ(key_away_from_trend(false).rfind("set key inside top left Left reverse\n", 0), 0u);
+  EXPECT_EQ(multiplot_panel_start('c', p, "SW [J]", false),
+            "\n# (c) SW\nset title '(c) stroke work'\nset ylabel 'SW [J]'\nunset xlabel\n");
+  const std::string bottom = multiplot_panel_start('g', p, "SW [J]", true);
+  EXPECT_EQ(bottom.substr(bottom.rfind("set ylabel")),
+            "set ylabel 'SW [J]'\nset xlabel 'heart rate [bpm]'\n");
+}
+
 TEST(GnuplotScript, OnePlotScriptWritesPngThenReplotsIntoSvg) {
   const std::string s = single_plot_script("f", "a test", {"f.dat", "g.dat"}, {640, 480},
                                            "set xlabel 'x'\n", "plot 'f.dat' using 1:2", "by me");

@@ -221,16 +221,12 @@ void render_calibration_figure(const std::filesystem::path& out,
       "afsim calibrate: each target against its measurement at the start point and at the "
       "estimate, and the parameters' correlation matrix";
   std::ostringstream s;
-  s << gnuplot::script_header(job.name, what, {kTargetsFile, kCorrelationFile}, kCredit) << "\n"
-    << "# `replot` cannot repeat a multiplot, so the figure is drawn once per output format.\n"
-    << "# nan(c): the cell is NaN (a singular matrix); cell(r): the number printed in it.\n"
-    << "nan(c) = strcol(c) eq 'NaN'\n"
-    << "cell(r) = sprintf('%.2f', abs(r) < 0.005 ? 0 : r)\n"
-    << "dark(r) = abs(r) > 0.6\n"
-    << "do for [fmt in 'png svg'] {\n"
-    << "if (fmt eq 'png') {\n"
-    << gnuplot::png_terminal(job.name, canvas) << "} else {\n"
-    << gnuplot::svg_terminal(job.name, canvas) << "}\n"
+  s << gnuplot::multiplot_start(
+           job.name, what, {kTargetsFile, kCorrelationFile}, canvas, kCredit,
+           "# nan(c): the cell is NaN (a singular matrix); cell(r): the number printed in it.\n"
+           "nan(c) = strcol(c) eq 'NaN'\n"
+           "cell(r) = sprintf('%.2f', abs(r) < 0.005 ? 0 : r)\n"
+           "dark(r) = abs(r) > 0.6\n")
     << gnuplot::kCommonStyle << "set multiplot title "
     << double_quoted("afsim calibrate: targets and fit" +
                      (in.subtitle.empty() ? "" : "\n" + literal(one_line(in.subtitle))))
@@ -292,7 +288,7 @@ void render_calibration_figure(const std::filesystem::path& out,
     << (cell_px >= 70 ? "',13'" : "',10'") << " notitle, \\\n"
     << "  '' using 1:2:(nan(3) ? 'n/a' : dark($3) ? '' : cell($3)) with labels tc rgb 'black' font "
     << (cell_px >= 70 ? "',13'" : "',10'") << " notitle\n";
-  s << "unset multiplot\nset output\n}\n";
+  s << gnuplot::kMultiplotEnd;
   job.script = s.str();
   render_figure_set(out, "figures", {std::move(job)});
 }

@@ -27,7 +27,6 @@ using gnuplot::hr_text;
 using gnuplot::kAfColour;
 using gnuplot::kCommonStyle;
 using gnuplot::kNsrColour;
-using gnuplot::literal;
 using gnuplot::num;
 using gnuplot::unit_token;
 
@@ -38,12 +37,7 @@ constexpr double kShiftBpm = 0.8;       // AF drawn this far left of the HR, NSR
 constexpr const char* kAfTitle = "AF";
 constexpr const char* kNsrTitle = "sinus rhythm (NSR)";
 
-struct Panel {
-  const char* key;    // index key (analysis/index_catalog.cpp)
-  const char* file;   // figure name of the panel alone
-  const char* label;  // enhanced text
-  const char* title;
-};
+using Panel = gnuplot::IndexPanel;
 
 constexpr std::array<Panel, 6> kPanels = {{
     {"SV", "compare_sv", "SV", "stroke volume"},
@@ -79,7 +73,7 @@ const ComparisonRow& required_row(const ComparisonTable& t, const std::string& k
 }
 
 std::string ylabel(const ComparisonRow& r, const Panel& p) {
-  return std::string(p.label) + " [" + literal(r.unit) + "]";
+  return gnuplot::panel_ylabel(p, r.unit);
 }
 
 /// x axis over the heart rates (tics at each when there are at most 12) and the shift dx.
@@ -116,8 +110,7 @@ std::string panel_plot(const std::string& file, std::size_t m, bool titles) {
 std::string panel_key(const ComparisonRow& r, const std::vector<std::size_t>& cols) {
   const bool falling =
       cols.size() >= 2 && r.cells[cols.back()].af_mean < r.cells[cols.front()].af_mean;
-  return std::string("set key inside ") + (falling ? "top right" : "top left") +
-         " Left reverse\nset offsets 0, 0, graph 0.30, graph 0.05\n";
+  return gnuplot::key_away_from_trend(falling);
 }
 
 FigureJob make_panel(const ComparisonFigureInputs& in, const Panel& panel, char letter) {
@@ -185,12 +178,7 @@ FigureJob make_indexes_vs_hr(const ComparisonFigureInputs& in) {
 
   const gnuplot::Canvas canvas{1000, 1150};
   std::ostringstream s;
-  s << gnuplot::script_header(job.name, what, {file}, kCredit) << "\n"
-    << "# `replot` cannot repeat a multiplot, so the figure is drawn once per output format.\n"
-    << "do for [fmt in 'png svg'] {\n"
-    << "if (fmt eq 'png') {\n"
-    << gnuplot::png_terminal(job.name, canvas) << "} else {\n"
-    << gnuplot::svg_terminal(job.name, canvas) << "}\n"
+  s << gnuplot::multiplot_start(job.name, what, {file}, canvas, kCredit)
     << "set xtics\nset ytics\nset yrange [*:*]\n"
     << kCommonStyle << hr_axis(in.hr_bpm) << "set bars small\n"
     << "set multiplot layout 3,2 title "
@@ -199,10 +187,7 @@ FigureJob make_indexes_vs_hr(const ComparisonFigureInputs& in) {
   for (std::size_t i = 0; i < kPanels.size(); ++i) {
     const Panel& p = kPanels[i];
     const char letter = static_cast<char>('a' + i);
-    s << "\n# (" << letter << ") " << p.key << "\n"
-      << "set title " << gp_string("(" + std::string(1, letter) + ") " + p.title) << "\n"
-      << "set ylabel " << gp_string(ylabel(*rows[i], p)) << "\n"
-      << (i + 2 >= kPanels.size() ? "set xlabel 'heart rate [bpm]'\n" : "unset xlabel\n");
+    s << gnuplot::multiplot_panel_start(letter, p, ylabel(*rows[i], p), i + 2 >= kPanels.size());
     // The key (AF, NSR) in the first panel only; every panel gets the same head room.
     if (i == 0)
       s << panel_key(*rows[i], cols);
@@ -210,7 +195,7 @@ FigureJob make_indexes_vs_hr(const ComparisonFigureInputs& in) {
       s << "unset key\nset offsets 0, 0, graph 0.30, graph 0.05\n";
     s << panel_plot(file, 2 + 4 * i, i == 0) << "\n";
   }
-  s << "unset multiplot\nset output\n}\n";
+  s << gnuplot::kMultiplotEnd;
   job.script = s.str();
   return job;
 }
@@ -266,13 +251,8 @@ FigureJob make_lv_pressure_series(const fs::path& dir, const ComparisonFigureInp
 
   const gnuplot::Canvas canvas{900, 800};
   std::ostringstream s;
-  s << gnuplot::script_header(job.name, what, {file}, kCredit) << "\n"
-    << "# `replot` cannot repeat a multiplot, so the figure is drawn once per output format.\n"
-    << "do for [fmt in 'png svg'] {\n"
-    << "if (fmt eq 'png') {\n"
-    << gnuplot::png_terminal(job.name, canvas) << "} else {\n"
-    << gnuplot::svg_terminal(job.name, canvas) << "}\n"
-    << kCommonStyle << "unset key\n"
+  s << gnuplot::multiplot_start(job.name, what, {file}, canvas, kCredit) << kCommonStyle
+    << "unset key\n"
     << "set xrange [0:" << num(window) << "]\nset yrange [" << num(y0) << ":" << num(y1)
     << "]\nset ylabel 'P_{lv} [mmHg]'\n"
     << "set multiplot layout 2,1 title "
@@ -287,7 +267,7 @@ FigureJob make_lv_pressure_series(const fs::path& dir, const ComparisonFigureInp
       << "plot " << gp_string(file) << " index " << k << " using 1:2 with lines lc rgb "
       << gp_string(k ? kNsrColour : kAfColour) << " lw 2 notitle\n";
   }
-  s << "unset multiplot\nset output\n}\n";
+  s << gnuplot::kMultiplotEnd;
   job.script = s.str();
   return job;
 }

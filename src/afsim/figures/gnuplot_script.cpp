@@ -103,6 +103,38 @@ std::string single_plot_script(const std::string& name, std::string_view what,
          settings + "\n" + plot + "\n\n" + svg_terminal(name, c) + "replot\nset output\n";
 }
 
+std::string multiplot_start(const std::string& name, std::string_view what,
+                            const std::vector<std::string>& data_files, Canvas c,
+                            std::string_view credit, std::string_view definitions) {
+  std::ostringstream s;
+  s << script_header(name, what, data_files, credit) << "\n"
+    << "# `replot` cannot repeat a multiplot, so the figure is drawn once per output format.\n"
+    << definitions << "do for [fmt in 'png svg'] {\n"
+    << "if (fmt eq 'png') {\n"
+    << png_terminal(name, c) << "} else {\n"
+    << svg_terminal(name, c) << "}\n";
+  return s.str();
+}
+
+std::string panel_ylabel(const IndexPanel& p, std::string_view unit) {
+  return std::string(p.label) + " [" + literal(unit) + "]";
+}
+
+std::string key_away_from_trend(bool falling) {
+  return std::string("set key inside ") + (falling ? "top right" : "top left") +
+         " Left reverse\nset offsets 0, 0, graph 0.30, graph 0.05\n";
+}
+
+std::string multiplot_panel_start(char letter, const IndexPanel& p, std::string_view ylabel,
+                                  bool bottom) {
+  std::ostringstream s;
+  s << "\n# (" << letter << ") " << p.key << "\n"
+    << "set title " << gp_string("(" + std::string(1, letter) + ") " + p.title) << "\n"
+    << "set ylabel " << gp_string(ylabel) << "\n"
+    << (bottom ? "set xlabel 'heart rate [bpm]'\n" : "unset xlabel\n");
+  return s.str();
+}
+
 const char* palette_colour(std::size_t i) { return kPalette[i % kPalette.size()]; }
 
 }  // namespace afsim::gnuplot

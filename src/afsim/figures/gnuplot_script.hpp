@@ -69,6 +69,40 @@ std::string single_plot_script(const std::string& name, std::string_view what,
                                const std::string& settings, const std::string& plot,
                                std::string_view credit = kStudyCredit);
 
+/// The start of a multiplot's script: script_header, then `definitions` (gnuplot functions the
+/// panels use; may be empty) after a comment line, and the loop over the two output formats
+/// (`replot` cannot repeat a multiplot) that opens with png_terminal or svg_terminal. The
+/// script goes on with its settings and `set multiplot ...`, and ends with kMultiplotEnd.
+std::string multiplot_start(const std::string& name, std::string_view what,
+                            const std::vector<std::string>& data_files, Canvas c,
+                            std::string_view credit = kStudyCredit,
+                            std::string_view definitions = {});
+/// The end of a script begun by multiplot_start.
+inline constexpr const char* kMultiplotEnd = "unset multiplot\nset output\n}\n";
+
+/// One panel of an index against heart rate (Fig 4 of a study, the comparison's figures): the
+/// index key (analysis/index_catalog.cpp), the figure name of the panel alone, the axis label
+/// (enhanced text) and the title.
+struct IndexPanel {
+  const char* key;
+  const char* file;
+  const char* label;
+  const char* title;
+};
+
+/// "LABEL [UNIT]" of a panel's y axis, the unit shown literally.
+std::string panel_ylabel(const IndexPanel& p, std::string_view unit);
+
+/// The key inside an index-versus-heart-rate plot, in the top corner away from the trend of the
+/// means (`falling`: the index decreases with heart rate), with head room above the data.
+std::string key_away_from_trend(bool falling);
+
+/// The lines that start panel `letter` (a, b, ...) of an index-versus-heart-rate multiplot: a
+/// comment, its title "(letter) title", its y label, and the x label under the last panel of
+/// each column only (`bottom`).
+std::string multiplot_panel_start(char letter, const IndexPanel& p, std::string_view ylabel,
+                                  bool bottom);
+
 /// Look shared by every figure: L-shaped border, outward tics, light grid, boxed opaque key.
 inline constexpr const char* kCommonStyle =
     "set border 3 lw 1.2\n"

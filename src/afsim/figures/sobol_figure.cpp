@@ -139,13 +139,8 @@ void render_sobol_figure(const std::filesystem::path& out, const SobolFigureInpu
   const std::string what = "first-order (S1) and total (ST) Sobol indices with their " +
                            std::to_string(pct) + " % bootstrap intervals, afsim sensitivity";
   std::ostringstream s;
-  s << gnuplot::script_header(job.name, what, files, kCredit) << "\n"
-    << "# `replot` cannot repeat a multiplot, so the figure is drawn once per output format.\n"
-    << "do for [fmt in 'png svg'] {\n"
-    << "if (fmt eq 'png') {\n"
-    << gnuplot::png_terminal(job.name, canvas) << "} else {\n"
-    << gnuplot::svg_terminal(job.name, canvas) << "}\n"
-    << gnuplot::kCommonStyle << "set grid noxtics ytics\n"
+  s << gnuplot::multiplot_start(job.name, what, files, canvas, kCredit) << gnuplot::kCommonStyle
+    << "set grid noxtics ytics\n"
     << "set style data histogram\nset style histogram errorbars gap 1.5 lw 1.2\n"
     << "set style fill solid 0.85 border -1\nset boxwidth 0.9\nset bars front\n"
     << "set yrange [" << num(ylo) << ":" << num(yhi) << "]\nset ytics "
@@ -176,7 +171,7 @@ void render_sobol_figure(const std::filesystem::path& out, const SobolFigureInpu
       << ", '' using 5:6:7 title " << gp_string("ST (total)") << " lc rgb "
       << gp_string(kTotalColour) << "\n";
   }
-  s << "unset multiplot\nset output\n}\n";
+  s << gnuplot::kMultiplotEnd;
   job.script = s.str();
   render_figure_set(out, "figures", {std::move(job)});
 }

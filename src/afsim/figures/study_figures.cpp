@@ -38,10 +38,7 @@ using gnuplot::kCommonStyle;
 using gnuplot::kPaperColour;
 using gnuplot::literal;
 using gnuplot::num;
-using gnuplot::png_terminal;
-using gnuplot::script_header;
 using gnuplot::single_plot_script;
-using gnuplot::svg_terminal;
 using gnuplot::unit_token;
 using Canvas = gnuplot::Canvas;
 
@@ -338,12 +335,7 @@ FigureJob make_fig3a(const StudyFigureInputs& in) {
       "systemic arterial pressure [" + literal(unit_of(in, "P_sas")) + "]", s, in, "");
 }
 
-struct Fig4Panel {
-  const char* key;
-  const char* file;
-  const char* label;  // enhanced text
-  const char* title;
-};
+using Fig4Panel = gnuplot::IndexPanel;
 
 constexpr std::array<Fig4Panel, 7> kFig4Panels = {{
     {"SV", "fig4a_sv", "SV", "stroke volume"},
@@ -356,7 +348,7 @@ constexpr std::array<Fig4Panel, 7> kFig4Panels = {{
 }};
 
 std::string fig4_ylabel(const StudyFigureInputs& in, const Fig4Panel& p) {
-  return std::string(p.label) + " [" + literal(unit_of(in, p.key)) + "]";
+  return gnuplot::panel_ylabel(p, unit_of(in, p.key));
 }
 
 /// Key inside the plot, in the top corner away from the trend (the data fall from top left
@@ -364,8 +356,7 @@ std::string fig4_ylabel(const StudyFigureInputs& in, const Fig4Panel& p) {
 std::string fig4_key(const StudyFigureInputs& in, const char* key) {
   const Table1Row* r = in.afsim ? in.afsim->find(key) : nullptr;
   const bool falling = r && r->mean.size() >= 2 && r->mean.back() < r->mean.front();
-  return std::string("set key inside ") + (falling ? "top right" : "top left") +
-         " Left reverse\nset offsets 0, 0, graph 0.30, graph 0.05\n";
+  return gnuplot::key_away_from_trend(falling);
 }
 
 FigureJob make_fig4_single(const StudyFigureInputs& in, const Fig4Panel& panel, char letter) {
@@ -396,12 +387,7 @@ FigureJob make_fig4(const StudyFigureInputs& in) {
   }
   const Canvas canvas{1000, 1450};
   std::ostringstream s;
-  s << script_header(job.name, what, files) << "\n"
-    << "# `replot` cannot repeat a multiplot, so the figure is drawn once per output format.\n"
-    << "do for [fmt in 'png svg'] {\n"
-    << "if (fmt eq 'png') {\n"
-    << png_terminal(job.name, canvas) << "} else {\n"
-    << svg_terminal(job.name, canvas) << "}\n"
+  s << gnuplot::multiplot_start(job.name, what, files, canvas)
     << "set xtics\nset ytics\nset yrange [*:*]\n"
     << kCommonStyle << hr_axis(*in.afsim) << "set bars small\nunset key\n"
     << "set offsets 0, 0, graph 0.08, graph 0.08\n"
@@ -410,14 +396,8 @@ FigureJob make_fig4(const StudyFigureInputs& in) {
     << " margins 0.105, 0.985, 0.055, 0.94 spacing 0.115, 0.06\n";
   for (std::size_t i = 0; i < kFig4Panels.size(); ++i) {
     const auto& p = kFig4Panels[i];
-    const std::string title = p.title;
     const char letter = static_cast<char>('a' + i);
-    s << "\n# (" << letter << ") " << p.key << "\n"
-      << "set title " << gp_string("(" + std::string(1, letter) + ") " + title) << "\n"
-      << "set ylabel " << gp_string(fig4_ylabel(in, p))
-      << "\n"
-      // x labels only under the last panel of each column
-      << (i + 2 >= kFig4Panels.size() ? "set xlabel 'heart rate [bpm]'\n" : "unset xlabel\n");
+    s << gnuplot::multiplot_panel_start(letter, p, fig4_ylabel(in, p), i + 2 >= kFig4Panels.size());
     // Columns of the combined files: mean of index i in column 2 + 2 i.
     const std::size_t m = 2 + 2 * i;
     s << "plot " << gp_string(afile) << " using 1:" << m << ":" << m + 1
@@ -439,7 +419,7 @@ FigureJob make_fig4(const StudyFigureInputs& in) {
   if (!paper.empty())
     s << ", \\\n  keyentry with yerrorbars lc rgb " << gp_string(kPaperColour)
       << " lw 1.5 pt 6 ps 1.4 title 'Anselmino et al. 2015'";
-  s << "\nunset multiplot\nset output\n}\n";
+  s << "\n" << gnuplot::kMultiplotEnd;
   job.script = s.str();
   return job;
 }
