@@ -75,6 +75,15 @@ TEST(GnuplotScript, IndexPanelsLabelTheirAxesAndKeepTheKeyAwayFromTheTrend) {
             "set ylabel 'SW [J]'\nset xlabel 'heart rate [bpm]'\n");
 }
 
+TEST(GnuplotScript, HeartRateAxisIsPaddedWithATicAtEachRate) {
+  EXPECT_EQ(hr_axis({50, 130}, 0.8, "why"),
+            "set xlabel 'heart rate [bpm]'\nset xrange [43.6:136.4]\nset xtics (50, 130)\n"
+            "dx = 0.8  # why\n");
+  EXPECT_EQ(hr_axis({70, 72}, 1.5, "c"),
+            "set xlabel 'heart rate [bpm]'\nset xrange [64:78]\nset xtics (70, 72)\n"
+            "dx = 1.5  # c\n");
+}
+
 TEST(GnuplotScript, OnePlotScriptWritesPngThenReplotsIntoSvg) {
   const std::string s = single_plot_script("f", "a test", {"f.dat", "g.dat"}, {640, 480},
                                            "set xlabel 'x'\n", "plot 'f.dat' using 1:2", "by me");

@@ -78,20 +78,9 @@ std::string ylabel(const ComparisonRow& r, const Panel& p) {
 
 /// x axis over the heart rates (tics at each when there are at most 12) and the shift dx.
 std::string hr_axis(const std::vector<double>& h) {
-  std::ostringstream s;
-  const auto [mn, mx] = std::minmax_element(h.begin(), h.end());
-  const double pad = std::max(6.0, 0.08 * (*mx - *mn));
-  s << "set xlabel 'heart rate [bpm]'\nset xrange [" << num(*mn - pad) << ":" << num(*mx + pad)
-    << "]\n";
-  if (h.size() <= 12) {
-    s << "set xtics (";
-    for (std::size_t i = 0; i < h.size(); ++i) s << (i ? ", " : "") << num(h[i]);
-    s << ")\n";
-  }
-  s << "dx = " << num(kShiftBpm)
-    << "  # AF is drawn dx bpm left of the heart rate and NSR dx right, so the error bars stay "
-       "apart\n";
-  return s.str();
+  return gnuplot::hr_axis(
+      h, kShiftBpm,
+      "AF is drawn dx bpm left of the heart rate and NSR dx right, so the error bars stay apart");
 }
 
 /// Plot clauses of one index: AF then NSR as yerrorlines, means in columns m and m + 2.

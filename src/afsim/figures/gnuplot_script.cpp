@@ -1,6 +1,7 @@
 // Text and script pieces of the gnuplot figures (see gnuplot_script.hpp).
 #include "afsim/figures/gnuplot_script.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -123,6 +124,21 @@ std::string panel_ylabel(const IndexPanel& p, std::string_view unit) {
 std::string key_away_from_trend(bool falling) {
   return std::string("set key inside ") + (falling ? "top right" : "top left") +
          " Left reverse\nset offsets 0, 0, graph 0.30, graph 0.05\n";
+}
+
+std::string hr_axis(const std::vector<double>& h, double dx, std::string_view dx_comment) {
+  std::ostringstream s;
+  const auto [mn, mx] = std::minmax_element(h.begin(), h.end());
+  const double pad = std::max(6.0, 0.08 * (*mx - *mn));
+  s << "set xlabel 'heart rate [bpm]'\nset xrange [" << num(*mn - pad) << ":" << num(*mx + pad)
+    << "]\n";
+  if (h.size() <= 12) {
+    s << "set xtics (";
+    for (std::size_t i = 0; i < h.size(); ++i) s << (i ? ", " : "") << num(h[i]);
+    s << ")\n";
+  }
+  s << "dx = " << num(dx) << "  # " << dx_comment << "\n";
+  return s.str();
 }
 
 std::string multiplot_panel_start(char letter, const IndexPanel& p, std::string_view ylabel,

@@ -97,6 +97,10 @@ std::string panel_ylabel(const IndexPanel& p, std::string_view unit);
 /// means (`falling`: the index decreases with heart rate), with head room above the data.
 std::string key_away_from_trend(bool falling);
 
+/// The x axis of an index-versus-heart-rate plot over the heart rates `h` (padded; a tic at each
+/// when there are at most 12), and `dx = <dx>` with `dx_comment` (what is drawn dx bpm aside).
+std::string hr_axis(const std::vector<double>& h, double dx, std::string_view dx_comment);
+
 /// The lines that start panel `letter` (a, b, ...) of an index-versus-heart-rate multiplot: a
 /// comment, its title "(letter) title", its y label, and the x label under the last panel of
 /// each column only (`bottom`).

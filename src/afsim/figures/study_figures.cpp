@@ -227,20 +227,9 @@ std::string paper_dat(const Table1& afsim, const Table1* paper,
 }
 
 std::string hr_axis(const Table1& t) {
-  std::ostringstream s;
-  const auto& h = t.heart_rates_bpm;
-  const auto [mn, mx] = std::minmax_element(h.begin(), h.end());
-  const double pad = std::max(6.0, 0.08 * (*mx - *mn));
-  s << "set xlabel 'heart rate [bpm]'\nset xrange [" << num(*mn - pad) << ":" << num(*mx + pad)
-    << "]\n";
-  if (h.size() <= 12) {
-    s << "set xtics (";
-    for (std::size_t i = 0; i < h.size(); ++i) s << (i ? ", " : "") << num(h[i]);
-    s << ")\n";
-  }
-  s << "dx = " << num(kPaperOffsetBpm)
-    << "  # the paper's markers are drawn dx bpm to the right so the error bars stay apart\n";
-  return s.str();
+  return gnuplot::hr_axis(t.heart_rates_bpm, kPaperOffsetBpm,
+                          "the paper's markers are drawn dx bpm to the right so the error bars "
+                          "stay apart");
 }
 
 /// Plot clauses: afsim as yerrorlines (filled points), the paper as yerrorbars (open).
