@@ -300,13 +300,7 @@ def run(
     trace_dt s (--trace-dt). transient: beats simulated and discarded first (--transient).
     """
     d = _afsim.run(
-        _string(preset, "preset"),
-        _overrides(set),
-        _string(rhythm, "rhythm"),
-        _number(hr, "hr"),
-        _integer(beats, "beats"),
-        _integer(transient, "transient"),
-        _seed(seed),
+        *_model_args(preset, rhythm, hr, beats, seed, set, transient),
         _rr(rr),
         _integer(trace_beats, "trace_beats") or 0,
         _number(trace_dt, "trace_dt"),
@@ -335,13 +329,7 @@ def study(
     of the seed, so the numbers do not depend on threads or on the other heart rates.
     Returns a StudyResult (``.table`` as table1.csv, ``.tidy``, ``.runs``)."""
     d = _afsim.study(
-        _string(preset, "preset"),
-        _overrides(set),
-        _string(rhythm, "rhythm"),
-        _heart_rates(hr),
-        _integer(beats, "beats"),
-        _integer(transient, "transient"),
-        _seed(seed),
+        *_model_args(preset, rhythm, hr, beats, seed, set, transient, _heart_rates),
         _threads(threads),
     )
     return _study_result(d)
@@ -360,13 +348,9 @@ def compare(
     rate study twice over the same heart rates, AF (passive atria) and NSR (active atria of the
     nsr preset), everything else shared. Returns a ComparisonResult (``.table`` as compare.csv;
     ``.af``, ``.nsr`` as study())."""
+    # No rhythm: the comparison sets both itself (afsim compare has no --rhythm).
     d = _afsim.compare(
-        _string(preset, "preset"),
-        _overrides(set),
-        _heart_rates(hr),
-        _integer(beats, "beats"),
-        _integer(transient, "transient"),
-        _seed(seed),
+        *_model_args(preset, None, hr, beats, seed, set, transient, _heart_rates),
         _threads(threads),
     )
     return ComparisonResult(
@@ -377,12 +361,15 @@ def compare(
     )
 
 
-def _model_args(preset, rhythm, hr, beats, seed, set, transient):
+def _model_args(preset, rhythm, hr, beats, seed, set, transient, heart_rate=None):
+    """The leading arguments of every _afsim function that builds a parameter set, checked in
+    this order: preset, overrides, rhythm, heart rate (``heart_rate``: one number by default,
+    _heart_rates for the list of a study), beats, transient, seed."""
     return (
         _string(preset, "preset"),
         _overrides(set),
         _string(rhythm, "rhythm"),
-        _number(hr, "hr"),
+        heart_rate(hr) if heart_rate else _number(hr, "hr"),
         _integer(beats, "beats"),
         _integer(transient, "transient"),
         _seed(seed),

@@ -31,15 +31,22 @@ void check_study_options(const ModelArgs& base, const std::vector<double>& hr_bp
   if (threads < 1 || threads > 256) throw_out_of_range("threads", threads, "[1, 256]");
 }
 
-py::dict table1_columns(const Table1& t) {
+/// The first two columns of a table, key and unit, one entry a row (Table1Row, ComparisonRow).
+template <class Rows>
+py::dict key_unit_columns(const Rows& rows) {
   py::dict d;
   py::list keys, units;
-  for (const auto& r : t.rows) {
+  for (const auto& r : rows) {
     keys.append(r.key);
     units.append(r.unit);
   }
   d["key"] = keys;
   d["unit"] = units;
+  return d;
+}
+
+py::dict table1_columns(const Table1& t) {
+  py::dict d = key_unit_columns(t.rows);
   for (std::size_t h = 0; h < t.heart_rates_bpm.size(); ++h) {
     const std::string rate = csv::format_number(t.heart_rates_bpm[h]);
     py::list mean, sd;
@@ -57,14 +64,7 @@ py::dict table1_columns(const Table1& t) {
 }
 
 py::dict comparison_columns(const ComparisonTable& t) {
-  py::dict d;
-  py::list keys, units;
-  for (const auto& r : t.rows) {
-    keys.append(r.key);
-    units.append(r.unit);
-  }
-  d["key"] = keys;
-  d["unit"] = units;
+  py::dict d = key_unit_columns(t.rows);
   for (std::size_t h = 0; h < t.heart_rates_bpm.size(); ++h) {
     const std::string rate = csv::format_number(t.heart_rates_bpm[h]);
     py::list af_mean, af_sd, nsr_mean, nsr_sd, diff;
@@ -110,6 +110,26 @@ ModelArgs study_args(std::optional<std::string> preset, const py::list& override
           std::nullopt};
 }
 
+/// A study or a comparison without files (`Request` StudyRequest or ComparisonRequest): the base
+/// through the loader with its tolerance warning, the heart rates and threads checked as the
+/// CLI's, no traces; then run(req) in a worker thread that Ctrl-C stops (run_interruptibly).
+/// `req` keeps the request (its cancel flag reset) for what the result needs of it.
+template <class Request, class Run>
+auto run_without_files(const ModelArgs& args, std::vector<double> hr_bpm, int threads, Request& req,
+                       Run run) {
+  req.base = resolve_parameters(args);
+  warn_if_tolerance_unvalidated(req.base);
+  check_study_options(args, hr_bpm, threads);
+  req.hr_bpm = std::move(hr_bpm);
+  req.threads = threads;
+  req.trace_beats = 0;
+  std::atomic<bool> cancel{false};
+  req.cancel = &cancel;
+  auto result = run_interruptibly(cancel, [&] { return run(req); });
+  req.cancel = nullptr;
+  return result;
+}
+
 }  // namespace
 
 void register_studies(py::module_& m) {
@@ -124,15 +144,9 @@ void register_studies(py::module_& m) {
         const ModelArgs args =
             study_args(std::move(preset), overrides, std::move(rhythm), beats, transient, seed);
         StudyRequest req;
-        req.base = resolve_parameters(args);
-        warn_if_tolerance_unvalidated(req.base);
-        check_study_options(args, hr_bpm, threads);
-        req.hr_bpm = std::move(hr_bpm);
-        req.threads = threads;
-        req.trace_beats = 0;
-        std::atomic<bool> cancel{false};
-        req.cancel = &cancel;
-        const StudyResult r = run_interruptibly(cancel, [&] { return run_rate_study(req); });
+        const StudyResult r =
+            run_without_files(args, std::move(hr_bpm), threads, req,
+                              [](const StudyRequest& q) { return run_rate_study(q); });
         return study_dict(r, req.base);
       },
       py::arg("preset"), py::arg("overrides"), py::arg("rhythm"), py::arg("hr"), py::arg("beats"),
@@ -141,22 +155,18 @@ void register_studies(py::module_& m) {
       "heart_rates_bpm, parameters (JSON), wall_seconds}.");
   m.def(
       "compare",
-      [](std::optional<std::string> preset, const py::list& overrides, std::vector<double> hr_bpm,
+      [](std::optional<std::string> preset, const py::list& overrides,
+         std::optional<std::string> rhythm, std::vector<double> hr_bpm,
          std::optional<std::int64_t> beats, std::optional<std::int64_t> transient,
          std::optional<std::int64_t> seed, int threads) {
+        // The package passes no rhythm (afsim compare has no --rhythm): the base's, which the
+        // comparison replaces by each of the two.
         const ModelArgs args =
-            study_args(std::move(preset), overrides, std::nullopt, beats, transient, seed);
+            study_args(std::move(preset), overrides, std::move(rhythm), beats, transient, seed);
         ComparisonRequest req;
-        req.base = resolve_parameters(args);
-        warn_if_tolerance_unvalidated(req.base);
-        check_study_options(args, hr_bpm, threads);
-        req.hr_bpm = std::move(hr_bpm);
-        req.threads = threads;
-        req.trace_beats = 0;
-        std::atomic<bool> cancel{false};
-        req.cancel = &cancel;
         const ComparisonResult r =
-            run_interruptibly(cancel, [&] { return run_rhythm_comparison(req); });
+            run_without_files(args, std::move(hr_bpm), threads, req,
+                              [](const ComparisonRequest& q) { return run_rhythm_comparison(q); });
         py::dict d;
         d["table"] = comparison_columns(r.table);
         d["af"] = study_dict(r.af, with_atrial_fibrillation(req.base));
@@ -164,7 +174,7 @@ void register_studies(py::module_& m) {
         d["wall_seconds"] = r.wall_seconds;
         return d;
       },
-      py::arg("preset"), py::arg("overrides"), py::arg("hr"), py::arg("beats"),
+      py::arg("preset"), py::arg("overrides"), py::arg("rhythm"), py::arg("hr"), py::arg("beats"),
       py::arg("transient"), py::arg("seed"), py::arg("threads"),
       "AF beside sinus rhythm: {table (compare.csv columns), af, nsr (as study), "
       "wall_seconds}.");
