@@ -21,6 +21,7 @@
 #include "commands.hpp"
 #include "model_options.hpp"
 #include "option_checks.hpp"
+#include "sweep_command_options.hpp"
 
 namespace afsim::app {
 
@@ -212,28 +213,10 @@ Command add_sensitivity_command(CLI::App& app) {
       ->delimiter(',')
       ->capture_default_str();
   cmd->add_flag("--no-figures", st->no_figures, "Do not render figures/sobol.png (gnuplot)");
-  cmd->add_option("--out", st->out, "Output directory (created if missing)");
-  cmd->add_option("--resume", st->resume, "Finish the sensitivity run in DIR")
-      ->check(CLI::ExistingDirectory);
-  auto* threads = cmd->add_option("--threads", st->threads,
-                                  "Runs in parallel (default: all cores; under mpirun: per "
-                                  "rank, default 1)")
-                      ->check(whole_number_in(1, kMaxThreads));
+  auto* threads =
+      add_sweep_run_options(cmd, *st, "Finish the sensitivity run in DIR", "Runs in parallel");
   cmd->add_flag("--quiet", st->quiet, "No summary");
-  return {cmd, [st, threads] {
-            st->threads_given = threads->count() > 0;
-            return guarded([&] {
-              try {
-                return st->execute();
-              } catch (const Interrupted&) {
-                // Unlike afsim run, the finished cases stay: they are what --resume needs.
-                const std::string dir = st->resume ? *st->resume : st->out;
-                std::cerr << "afsim: interrupted; the finished cases are kept in " << dir
-                          << "/cases: afsim sensitivity --resume " << dir << " finishes the run\n";
-                return int{kInterrupted};
-              }
-            });
-          }};
+  return sweep_run_command(cmd, st, threads, "sensitivity");
 }
 
 }  // namespace afsim::app

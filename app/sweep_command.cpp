@@ -20,6 +20,7 @@
 #include "commands.hpp"
 #include "model_options.hpp"
 #include "option_checks.hpp"
+#include "sweep_command_options.hpp"
 
 namespace afsim::app {
 
@@ -224,30 +225,12 @@ Command add_sweep_command(CLI::App& app) {
   cmd->add_option("--design-seed", st->design_seed, "Seed of the --lhs design")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  cmd->add_option("--out", st->out, "Output directory (created if missing)");
-  cmd->add_option("--resume", st->resume,
-                  "Finish the sweep in DIR: run only the cases without a record")
-      ->check(CLI::ExistingDirectory);
-  auto* threads = cmd->add_option("--threads", st->threads,
-                                  "Cases run in parallel (default: all cores; under mpirun: "
-                                  "per rank, default 1)")
-                      ->check(whole_number_in(1, kMaxThreads));
+  auto* threads = add_sweep_run_options(
+      cmd, *st, "Finish the sweep in DIR: run only the cases without a record",
+      "Cases run in parallel");
   cmd->add_flag("--keep-beats", st->keep_beats, "Also write cases/<case>.beats.csv per case");
   cmd->add_flag("--quiet", st->quiet, "No progress bar and no summary line");
-  return {cmd, [st, threads] {
-            st->threads_given = threads->count() > 0;
-            return guarded([&] {
-              try {
-                return st->execute();
-              } catch (const Interrupted&) {
-                // Unlike afsim run, the finished cases stay: they are what --resume needs.
-                const std::string dir = st->resume ? *st->resume : st->out;
-                std::cerr << "afsim: interrupted; the finished cases are kept in " << dir
-                          << "/cases: afsim sweep --resume " << dir << " finishes the run\n";
-                return int{kInterrupted};
-              }
-            });
-          }};
+  return sweep_run_command(cmd, st, threads, "sweep");
 }
 
 }  // namespace afsim::app
