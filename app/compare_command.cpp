@@ -94,8 +94,9 @@ struct CompareCommand {
     req.trace_beats = trace_beats;
     req.cancel = &cancel_flag();
     const std::filesystem::path dir(out);
-    // Inputs are checked before the output directory exists (no directory for a bad input).
-    with_sinus_rhythm(req.base);
+    // Inputs are checked before the output directory exists (no directory for a bad input):
+    // both rhythms' parameter sets at every heart rate, through the loader.
+    rhythm_comparison_runs(req);
     if (!no_figures) require_gnuplot_before_simulating("add --no-figures");
     const auto created = prepare_output_directory(dir);
     // One writer at a time (the kernel releases the lock however this process ends), then

@@ -142,6 +142,31 @@ TEST(RhythmComparison, HeartRateOutsideTheAfLawIsRefusedBeforeAnythingRuns) {
   }
 }
 
+TEST(RhythmCounterparts, AreBuiltByTheLoaderWithItsRelations) {
+  // The switch is a set of overrides through with_overrides: AF at a rate its law refuses is
+  // refused with the loader's message.
+  const Parameters fast_nsr = preset("nsr", {"rhythm.hr_bpm = 170"});
+  try {
+    with_atrial_fibrillation(fast_nsr);
+    FAIL() << "no ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("AF: ", 0), 0u) << e.what();
+    EXPECT_NE(std::string(e.what()).find("49.4"), std::string::npos) << e.what();
+  }
+  for (const auto& o : sinus_rhythm_overrides()) EXPECT_TRUE(o.typed()) << o.key;
+  // The comparison applies the switch and each rate in one pass: a base at a rate only one
+  // rhythm admits compares at rates both admit.
+  ComparisonRequest req;
+  req.base = fast_nsr;
+  req.hr_bpm = {70};
+  const std::vector<StudyRun> runs = rhythm_comparison_runs(req);
+  ASSERT_EQ(runs.size(), 2u);
+  EXPECT_EQ(runs[0].params.rhythm.kind, RhythmKind::af);
+  EXPECT_EQ(runs[0].params.rhythm.hr_bpm, 70);
+  EXPECT_EQ(runs[1].params.rhythm.kind, RhythmKind::nsr);
+  EXPECT_EQ(runs[1].label, "NSR heart rate 70 bpm");
+}
+
 TEST(RateStudy, AHeartRateOutsideTheSchemaRangeGetsTheLoadersMessage) {
   // The study sets each rate through the loader: the range is the schema's (not the CLI's).
   StudyRequest s;

@@ -138,6 +138,14 @@ std::vector<StudyRun> rate_study_runs(const Parameters& base, const std::vector<
         base.rhythm.rr_file +
         ") has its own: play it back with afsim run --rr-file, or beside sinus rhythm with "
         "afsim compare --rr-file");
+  return rate_study_runs(base, {}, hr_bpm, out, label_prefix);
+}
+
+std::vector<StudyRun> rate_study_runs(const Parameters& base,
+                                      const std::vector<ConfigOverride>& overrides,
+                                      const std::vector<double>& hr_bpm,
+                                      const std::filesystem::path& out,
+                                      const std::string& label_prefix) {
   std::vector<StudyRun> runs;
   // Parameters of every heart rate are resolved and validated before anything runs.
   for (double hr : hr_bpm) {
@@ -145,7 +153,9 @@ std::vector<StudyRun> rate_study_runs(const Parameters& base, const std::vector<
     const std::string rate = heart_rate_dir_name(hr).substr(3);
     // Through the loader: the rate's range is the schema's, its messages the loader's.
     const std::string origin = label_prefix + "--hr " + rate;
-    run.params = with_overrides(base, {ConfigOverride("rhythm.hr_bpm", hr, origin)}, origin);
+    std::vector<ConfigOverride> at_rate = overrides;
+    at_rate.emplace_back("rhythm.hr_bpm", hr, origin);
+    run.params = with_overrides(base, at_rate, origin);
     run.stream_id = heart_rate_stream_id(hr);
     if (!out.empty()) run.dir = out / heart_rate_dir_name(hr);
     run.label = label_prefix + "heart rate " + rate + " bpm";

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "afsim/input/config_loader.hpp"
 #include "afsim/model/parameters.hpp"
 #include "afsim/output/rate_directory.hpp"
 #include "afsim/output/table1_csv.hpp"
@@ -62,6 +63,14 @@ struct StudyRun {
 /// heart_rate_stream_id(hr), directory out/hr_<hr> (none if out is empty). A recorded rhythm is a
 /// ConfigError.
 std::vector<StudyRun> rate_study_runs(const Parameters& base, const std::vector<double>& hr_bpm,
+                                      const std::filesystem::path& out,
+                                      const std::string& label_prefix);
+/// As rate_study_runs, with `overrides` applied to `base` before each rate, in the same call of
+/// with_overrides (the comparison's rhythm switch), and without the check of a recorded rhythm
+/// (the overrides may replace it).
+std::vector<StudyRun> rate_study_runs(const Parameters& base,
+                                      const std::vector<ConfigOverride>& overrides,
+                                      const std::vector<double>& hr_bpm,
                                       const std::filesystem::path& out,
                                       const std::string& label_prefix);
 

@@ -7,32 +7,48 @@
 
 namespace afsim {
 
-Parameters with_atrial_fibrillation(const Parameters& p) {
-  Parameters af = p;
-  if (af.rhythm.kind != RhythmKind::recorded) af.rhythm.kind = RhythmKind::af;
-  af.activation.atria_active = false;
-  return af;
+namespace {
+// What gave the switch's overrides, for the loader's messages.
+constexpr const char* kAfOrigin = "the comparison's AF";
+constexpr const char* kNsrOrigin = "the comparison's sinus rhythm";
+}  // namespace
+
+std::vector<ConfigOverride> atrial_fibrillation_overrides(const Parameters& p) {
+  std::vector<ConfigOverride> o;
+  if (p.rhythm.kind != RhythmKind::recorded)
+    o.emplace_back("rhythm.kind", std::string(to_string(RhythmKind::af)), kAfOrigin);
+  o.emplace_back("activation.atria_active", false, kAfOrigin);
+  return o;
 }
 
-Parameters with_sinus_rhythm(const Parameters& p) {
-  Parameters nsr = with_atrial_fibrillation(p);
-  // A recorded series' sinus-rhythm counterpart runs at its mean rate (rhythm.hr_bpm, set by the
-  // loader to 60 / mean RR) for as many beats as it has intervals (simulation.beats).
-  nsr.rhythm.rr_file.clear();
-  nsr.rhythm.rr_column.clear();
-  nsr.rhythm.rr_unit = RhythmParameters{}.rr_unit;
-  nsr.rhythm.recorded.reset();
+std::vector<ConfigOverride> sinus_rhythm_overrides() {
   // The atrial activation of sinus rhythm is the shipped preset's, so that the two stay one.
   static const Parameters preset = [] {
     ConfigRequest req;
     req.preset = "nsr";
     return load_parameters(req);
   }();
-  nsr.rhythm.kind = RhythmKind::nsr;
-  nsr.activation.atria_active = preset.activation.atria_active;
-  nsr.activation.atrial_onset_fraction = preset.activation.atrial_onset_fraction;
-  nsr.activation.atrial_duration_fraction = preset.activation.atrial_duration_fraction;
-  return nsr;
+  // A recorded series' sinus-rhythm counterpart runs at its mean rate (rhythm.hr_bpm, set by the
+  // loader to 60 / mean RR) for as many beats as it has intervals (simulation.beats): the file
+  // goes, the rate and the beats stay.
+  return {
+      {"rhythm.kind", std::string(to_string(RhythmKind::nsr)), kNsrOrigin},
+      {"rhythm.rr_file", std::string(), kNsrOrigin},
+      {"rhythm.rr_column", std::string(), kNsrOrigin},
+      {"rhythm.rr_unit", std::string(to_string(RhythmParameters{}.rr_unit)), kNsrOrigin},
+      {"activation.atria_active", preset.activation.atria_active, kNsrOrigin},
+      {"activation.atrial_onset_fraction", preset.activation.atrial_onset_fraction, kNsrOrigin},
+      {"activation.atrial_duration_fraction", preset.activation.atrial_duration_fraction,
+       kNsrOrigin},
+  };
+}
+
+Parameters with_atrial_fibrillation(const Parameters& p) {
+  return with_overrides(p, atrial_fibrillation_overrides(p), "AF");
+}
+
+Parameters with_sinus_rhythm(const Parameters& p) {
+  return with_overrides(p, sinus_rhythm_overrides(), "NSR");
 }
 
 ComparisonTable make_comparison_table(const Table1& af, const Table1& nsr) {
@@ -52,32 +68,47 @@ ComparisonTable make_comparison_table(const Table1& af, const Table1& nsr) {
   return t;
 }
 
-ComparisonResult run_rhythm_comparison(const ComparisonRequest& req,
-                                       const ComparisonProgress& progress) {
-  const auto wall0 = std::chrono::steady_clock::now();
-  const Parameters af = with_atrial_fibrillation(req.base);
-  const Parameters nsr = with_sinus_rhythm(req.base);
+namespace {
+/// The heart rates of a comparison: the request's, or a recorded series' mean rate alone.
+std::vector<double> comparison_heart_rates(const ComparisonRequest& req) {
+  const Parameters& base = req.base;
+  if (base.rhythm.kind != RhythmKind::recorded) return req.hr_bpm;
+  if (!req.hr_bpm.empty())
+    throw ConfigError("a recorded RR series (" + base.rhythm.rr_file +
+                      ") has its own heart rate: compare it without --hr");
+  return {base.rhythm.hr_bpm};
+}
+}  // namespace
+
+std::vector<StudyRun> rhythm_comparison_runs(const ComparisonRequest& req) {
+  const Parameters& base = req.base;
   const auto sub = [&](const char* name) {
     return req.out.empty() ? std::filesystem::path{} : req.out / name;
   };
-  // Both rhythms' runs are validated, then share one pool (2 x |hr| runs).
-  const bool recorded = af.rhythm.kind == RhythmKind::recorded;
-  if (recorded && !req.hr_bpm.empty())
-    throw ConfigError("a recorded RR series (" + af.rhythm.rr_file +
-                      ") has its own heart rate: compare it without --hr");
-  // A recorded series is one "heart rate": its mean rate, played back as the AF run.
-  const std::vector<double> hrs = recorded ? std::vector<double>{af.rhythm.hr_bpm} : req.hr_bpm;
+  const std::vector<double> hrs = comparison_heart_rates(req);
   std::vector<StudyRun> runs;
-  if (recorded) {
-    // Through the loader's checks as every other run (the series plays on).
-    runs.push_back({with_overrides(af, {}), heart_rate_stream_id(af.rhythm.hr_bpm),
+  if (base.rhythm.kind == RhythmKind::recorded) {
+    // A recorded series is one "heart rate": its mean rate, played back as the AF run, through
+    // the loader's checks as every other run (the series plays on).
+    runs.push_back({with_overrides(base, atrial_fibrillation_overrides(base)),
+                    heart_rate_stream_id(base.rhythm.hr_bpm),
                     sub("af").empty() ? sub("af") : sub("af") / heart_rate_dir_name(hrs[0]),
-                    "AF (" + af.rhythm.rr_file + ")"});
+                    "AF (" + base.rhythm.rr_file + ")"});
   } else {
-    runs = rate_study_runs(af, hrs, sub("af"), "AF ");
+    runs = rate_study_runs(base, atrial_fibrillation_overrides(base), hrs, sub("af"), "AF ");
   }
-  const std::vector<StudyRun> nsr_runs = rate_study_runs(nsr, hrs, sub("nsr"), "NSR ");
+  const std::vector<StudyRun> nsr_runs =
+      rate_study_runs(base, sinus_rhythm_overrides(), hrs, sub("nsr"), "NSR ");
   runs.insert(runs.end(), nsr_runs.begin(), nsr_runs.end());
+  return runs;
+}
+
+ComparisonResult run_rhythm_comparison(const ComparisonRequest& req,
+                                       const ComparisonProgress& progress) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  const std::vector<double> hrs = comparison_heart_rates(req);
+  // Both rhythms' runs are validated, then share one pool (2 x |hr| runs).
+  const std::vector<StudyRun> runs = rhythm_comparison_runs(req);
   const std::size_t n = hrs.size();
   const std::vector<RunSummary> summaries =
       run_study_runs(runs, req.threads, req.trace_beats, req.cancel,

@@ -22,12 +22,18 @@
 
 namespace afsim {
 
-/// The AF counterpart of `p`: rhythm.kind = af (a recorded rhythm stays recorded), atria
-/// passive.
+/// The rhythm switch of a comparison as overrides of a parameter set, so that both halves are
+/// built by the loader (with_overrides: the schema's types and ranges, the relations) as every
+/// other set. AF: rhythm.kind = af (a recorded rhythm stays recorded, so the key is left out),
+/// activation.atria_active = false.
+std::vector<ConfigOverride> atrial_fibrillation_overrides(const Parameters& p);
+/// NSR: rhythm.kind = nsr without a file (rr_file and rr_column "", rr_unit its default), and
+/// atria_active and the atrial timing of the shipped `nsr` preset (data, not constants here).
+/// Of a recorded rhythm, sinus rhythm at its mean rate and beat count (the keys it leaves).
+std::vector<ConfigOverride> sinus_rhythm_overrides();
+/// The AF counterpart of `p`: with_overrides(p, atrial_fibrillation_overrides(p)).
 Parameters with_atrial_fibrillation(const Parameters& p);
-/// The sinus-rhythm counterpart of `p`: rhythm.kind = nsr, atria_active and the atrial
-/// timing of the shipped `nsr` preset (data, not constants here); of a recorded rhythm, at its
-/// mean rate and beat count, without the file.
+/// The sinus-rhythm counterpart of `p`: with_overrides(p, sinus_rhythm_overrides()).
 Parameters with_sinus_rhythm(const Parameters& p);
 
 struct ComparisonRequest {
@@ -49,6 +55,13 @@ struct ComparisonResult {
 /// Progress of run i of rhythm r (0 = AF, 1 = NSR): beats collected so far out of total.
 using ComparisonProgress =
     std::function<void(int rhythm, std::size_t i, std::int64_t done, std::int64_t total)>;
+
+/// Every run of the comparison: AF at every heart rate, then NSR at every heart rate (a recorded
+/// rhythm: its AF playback, then NSR at its mean rate), each set built by the loader from the
+/// request's base with its rhythm switch and its rate (ConfigError naming the rhythm and the
+/// rate; a recorded rhythm with request.hr_bpm not empty). What run_rhythm_comparison runs; a
+/// command checks its input with it before it writes anything.
+std::vector<StudyRun> rhythm_comparison_runs(const ComparisonRequest& request);
 
 /// Runs both rhythms at every heart rate (all 2 x |hr| runs share one pool of `threads`).
 /// Validates both parameter sets at every rate before anything runs (ConfigError naming the
