@@ -164,13 +164,20 @@ void register_studies(py::module_& m) {
         const ModelArgs args =
             study_args(std::move(preset), overrides, std::move(rhythm), beats, transient, seed);
         ComparisonRequest req;
-        const ComparisonResult r =
-            run_without_files(args, std::move(hr_bpm), threads, req,
-                              [](const ComparisonRequest& q) { return run_rhythm_comparison(q); });
+        // Each half's parameter set (its "parameters"): the base through the loader with the
+        // rhythm switch, built (and refused, if the base's rate is one a rhythm does not admit)
+        // before anything runs.
+        Parameters af, nsr;
+        const ComparisonResult r = run_without_files(args, std::move(hr_bpm), threads, req,
+                                                     [&](const ComparisonRequest& q) {
+                                                       af = with_atrial_fibrillation(q.base);
+                                                       nsr = with_sinus_rhythm(q.base);
+                                                       return run_rhythm_comparison(q);
+                                                     });
         py::dict d;
         d["table"] = comparison_columns(r.table);
-        d["af"] = study_dict(r.af, with_atrial_fibrillation(req.base));
-        d["nsr"] = study_dict(r.nsr, with_sinus_rhythm(req.base));
+        d["af"] = study_dict(r.af, af);
+        d["nsr"] = study_dict(r.nsr, nsr);
         d["wall_seconds"] = r.wall_seconds;
         return d;
       },

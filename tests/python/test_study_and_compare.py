@@ -101,6 +101,13 @@ def test_compare_af_half_is_the_study_and_diff_is_relative_to_nsr(py_compare, py
         assert t.loc[key, "diff_pct_110"] == pytest.approx(100 * (a - n) / abs(n), rel=1e-12)
 
 
+def test_compare_halves_parameters_are_the_base_through_the_loader_with_each_rhythm():
+    # Each half's parameter set is a set the loader accepts: a base at a rate the AF law does not
+    # admit has no AF counterpart, and is refused (before anything runs) naming the AF half.
+    with pytest.raises(afsim.ConfigError, match="^AF: .*49.4"):
+        afsim.compare(hr=[70], beats=5, transient=1, preset="nsr", set={"rhythm.hr_bpm": 170})
+
+
 def test_compare_table_equals_the_cli_compare_csv(py_compare, afsim_cli, tmp_path):
     run_cli(afsim_cli, "compare", *CLI_OPTIONS, "--no-figures", "--out", str(tmp_path))
     csv = pd.read_csv(tmp_path / "compare.csv", comment="#")
