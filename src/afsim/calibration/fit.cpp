@@ -4,16 +4,15 @@
 #include <glog/logging.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <exception>
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <stdexcept>
-#include <thread>
 #include <utility>
 
+#include "afsim/output/worker_pool.hpp"
 #include "afsim/simulation/run.hpp"
 
 namespace afsim {
@@ -72,23 +71,13 @@ class Evaluator {
     const std::size_t n = points.size();
     std::vector<Evaluation> out(n);
     std::vector<std::exception_ptr> errors(n);
-    std::atomic<std::size_t> next{0};
-    const auto work = [&] {
-      for (;;) {
-        const std::size_t j = next.fetch_add(1);
-        if (j >= n) return;
-        try {
-          out[j] = residuals_.evaluate(values(points[j].data()), options_.cancel);
-        } catch (...) {
-          errors[j] = std::current_exception();
-        }
+    for_each_index(n, options_.threads, [&](std::size_t j) {
+      try {
+        out[j] = residuals_.evaluate(values(points[j].data()), options_.cancel);
+      } catch (...) {
+        errors[j] = std::current_exception();
       }
-    };
-    const std::size_t threads = std::clamp<std::size_t>(options_.threads, 1, n);
-    std::vector<std::thread> pool;
-    for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(work);
-    work();
-    for (auto& t : pool) t.join();
+    });
     for (const auto& e : errors)
       if (e) std::rethrow_exception(e);
     for (std::size_t j = 0; j < n; ++j) record({FitEvaluation::Kind::jacobian_column, j, out[j]});

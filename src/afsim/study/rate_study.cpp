@@ -5,12 +5,11 @@
 #include <cmath>
 #include <exception>
 #include <memory>
-#include <mutex>
 #include <sstream>
-#include <thread>
 
 #include "afsim/input/config_loader.hpp"
 #include "afsim/output/run_output.hpp"
+#include "afsim/output/worker_pool.hpp"
 
 namespace afsim {
 
@@ -53,51 +52,42 @@ std::vector<RunSummary> run_study_runs(const std::vector<StudyRun>& runs, int th
   std::vector<RunOutputs> outputs(n);
   std::vector<std::exception_ptr> errors(n);
   std::atomic<bool> failed{false};
-  std::atomic<std::size_t> next{0};
-  auto worker = [&] {
-    while (true) {
-      const std::size_t i = next.fetch_add(1);
-      if (i >= n || failed.load()) return;
-      try {
-        const StudyRun& run = runs[i];
-        const Parameters& p = run.params;
-        auto& o = outputs[i];
-        if (!run.dir.empty()) {
-          prepare_output_directory(run.dir);
-          o.beats = std::make_unique<BeatsCsvWriter>(run.dir / "beats.csv", p);
-          if (trace_beats > 0) o.trace = std::make_unique<TraceCsvWriter>(run.dir / "trace.csv", p);
-        }
-        RunOptions opt;
-        opt.stream_id = run.stream_id;
-        opt.trace = o.trace.get();
-        opt.trace_beats = o.trace ? trace_beats : 0;
-        // Stop this run when the user interrupts or another run failed.
-        std::atomic<bool> stop{false};
-        opt.cancel = &stop;
-        opt.on_beat = [&](const BeatRecord& r) {
-          if (o.beats) o.beats->write(r);
-          if ((cancel && cancel->load()) || failed.load()) stop.store(true);
-        };
-        opt.on_progress = [&](std::int64_t done, std::int64_t total) {
-          if (progress) progress(i, done, total);
-        };
-        summaries[i] = run_simulation(p, opt);
-        if (!run.dir.empty()) {
-          o.summary = std::make_unique<AtomicFile>(run.dir / "summary.json");
-          o.summary->stream() << summary_to_json(summaries[i], p).dump(2) << '\n';
-        }
-      } catch (...) {
-        errors[i] = std::current_exception();
-        failed.store(true);
+  // Each run on the next free thread; after a failure the rest are skipped.
+  for_each_index(n, threads_requested, [&](std::size_t i) {
+    if (failed.load()) return;
+    try {
+      const StudyRun& run = runs[i];
+      const Parameters& p = run.params;
+      auto& o = outputs[i];
+      if (!run.dir.empty()) {
+        prepare_output_directory(run.dir);
+        o.beats = std::make_unique<BeatsCsvWriter>(run.dir / "beats.csv", p);
+        if (trace_beats > 0) o.trace = std::make_unique<TraceCsvWriter>(run.dir / "trace.csv", p);
       }
+      RunOptions opt;
+      opt.stream_id = run.stream_id;
+      opt.trace = o.trace.get();
+      opt.trace_beats = o.trace ? trace_beats : 0;
+      // Stop this run when the user interrupts or another run failed.
+      std::atomic<bool> stop{false};
+      opt.cancel = &stop;
+      opt.on_beat = [&](const BeatRecord& r) {
+        if (o.beats) o.beats->write(r);
+        if ((cancel && cancel->load()) || failed.load()) stop.store(true);
+      };
+      opt.on_progress = [&](std::int64_t done, std::int64_t total) {
+        if (progress) progress(i, done, total);
+      };
+      summaries[i] = run_simulation(p, opt);
+      if (!run.dir.empty()) {
+        o.summary = std::make_unique<AtomicFile>(run.dir / "summary.json");
+        o.summary->stream() << summary_to_json(summaries[i], p).dump(2) << '\n';
+      }
+    } catch (...) {
+      errors[i] = std::current_exception();
+      failed.store(true);
     }
-  };
-  const int threads = std::max(1, std::min<int>(threads_requested, static_cast<int>(n)));
-  {
-    std::vector<std::jthread> pool;
-    for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
-    worker();
-  }
+  });
   if (cancel && cancel->load()) throw Interrupted();
   for (std::size_t i = 0; i < n; ++i) {
     if (!errors[i]) continue;

@@ -8,7 +8,6 @@
 #include <memory>
 #include <mutex>
 #include <sstream>
-#include <thread>
 #include <variant>
 
 #include "afsim/analysis/index_catalog.hpp"
@@ -16,6 +15,7 @@
 #include "afsim/output/atomic_file.hpp"
 #include "afsim/output/output_directory.hpp"
 #include "afsim/output/run_output.hpp"
+#include "afsim/output/worker_pool.hpp"
 #include "afsim/sweep/case_parameters.hpp"
 #include "afsim/sweep/cases_table.hpp"
 #include "afsim/version.hpp"
@@ -245,12 +245,8 @@ void run_case_threads(const std::vector<std::size_t>& todo, int threads_requeste
       }
     }
   };
-  const int threads = std::max(1, threads_requested);
-  {
-    std::vector<std::jthread> pool;
-    for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
-    worker();
-  }
+  // Each worker takes the next case (from `claim` under MPI) until none is left or one failed.
+  run_on_threads(std::max(1, threads_requested), worker);
   if (error) std::rethrow_exception(error);
 }
 
