@@ -1,6 +1,7 @@
 // Text and script pieces of the gnuplot figures (see gnuplot_script.hpp).
 #include "afsim/figures/gnuplot_script.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -101,6 +102,53 @@ std::string single_plot_script(const std::string& name, std::string_view what,
                                std::string_view credit) {
   return script_header(name, what, data_files, credit) + "\n" + png_terminal(name, c) + "\n" +
          settings + "\n" + plot + "\n\n" + svg_terminal(name, c) + "replot\nset output\n";
+}
+
+std::string multiplot_start(const std::string& name, std::string_view what,
+                            const std::vector<std::string>& data_files, Canvas c,
+                            std::string_view credit, std::string_view definitions) {
+  std::ostringstream s;
+  s << script_header(name, what, data_files, credit) << "\n"
+    << "# `replot` cannot repeat a multiplot, so the figure is drawn once per output format.\n"
+    << definitions << "do for [fmt in 'png svg'] {\n"
+    << "if (fmt eq 'png') {\n"
+    << png_terminal(name, c) << "} else {\n"
+    << svg_terminal(name, c) << "}\n";
+  return s.str();
+}
+
+std::string panel_ylabel(const IndexPanel& p, std::string_view unit) {
+  return std::string(p.label) + " [" + literal(unit) + "]";
+}
+
+std::string key_away_from_trend(bool falling) {
+  return std::string("set key inside ") + (falling ? "top right" : "top left") +
+         " Left reverse\nset offsets 0, 0, graph 0.30, graph 0.05\n";
+}
+
+std::string hr_axis(const std::vector<double>& h, double dx, std::string_view dx_comment) {
+  std::ostringstream s;
+  const auto [mn, mx] = std::minmax_element(h.begin(), h.end());
+  const double pad = std::max(6.0, 0.08 * (*mx - *mn));
+  s << "set xlabel 'heart rate [bpm]'\nset xrange [" << num(*mn - pad) << ":" << num(*mx + pad)
+    << "]\n";
+  if (h.size() <= 12) {
+    s << "set xtics (";
+    for (std::size_t i = 0; i < h.size(); ++i) s << (i ? ", " : "") << num(h[i]);
+    s << ")\n";
+  }
+  s << "dx = " << num(dx) << "  # " << dx_comment << "\n";
+  return s.str();
+}
+
+std::string multiplot_panel_start(char letter, const IndexPanel& p, std::string_view ylabel,
+                                  bool bottom) {
+  std::ostringstream s;
+  s << "\n# (" << letter << ") " << p.key << "\n"
+    << "set title " << gp_string("(" + std::string(1, letter) + ") " + p.title) << "\n"
+    << "set ylabel " << gp_string(ylabel) << "\n"
+    << (bottom ? "set xlabel 'heart rate [bpm]'\n" : "unset xlabel\n");
+  return s.str();
 }
 
 const char* palette_colour(std::size_t i) { return kPalette[i % kPalette.size()]; }
