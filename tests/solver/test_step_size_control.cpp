@@ -45,8 +45,8 @@ TEST(PredictiveController, GustafssonTermActsAfterAnAcceptedStepAndResetForgetsI
   // err_acc is at least 0.01: after err = 1e-6, (err^2 / 0.01) and not (err^2 / 1e-6).
   Rodas4Controller d;
   d.accepted(1e-6, 1.0);
-  const double fac = std::pow(0.25, 0.25) / 0.9;                         // 0.7857
-  const double fac_g = 1.0 * std::pow(0.0625 / 0.01, 0.25) / 0.9;        // 1.7568
+  const double fac = std::pow(0.25, 0.25) / 0.9;                          // 0.7857
+  const double fac_g = 1.0 * std::pow(0.0625 / 0.01, 0.25) / 0.9;         // 1.7568
   EXPECT_NEAR(d.accepted(0.25, 1.0), 1.0 / std::max(fac, fac_g), 1e-15);  // = 0.5692
 }
 
@@ -119,8 +119,7 @@ TEST(InitialStepEstimate, StillSystemTakesTheSmallestGuess) {
   const std::array<double, 1> y0{1.0}, f0{0.0}, atol{1e-3};
   std::array<double, 1> y_trial{}, f_trial{};
   Still sys;
-  EXPECT_EQ(initial_step_estimate<1>(sys, 0.0, y0, f0, 1e-3, atol, 4, 1.0, y_trial, f_trial),
-            1e-6);
+  EXPECT_EQ(initial_step_estimate<1>(sys, 0.0, y0, f0, 1e-3, atol, 4, 1.0, y_trial, f_trial), 1e-6);
 }
 
 }  // namespace
