@@ -104,6 +104,15 @@ class Feed {
     rec_.end_beat(y_.data(), d_, done);
   }
   void finish() { rec_.finish(done); }
+  /// Window 0 of 1 s ejects: mitral closure 0.02 (V 120), aortic opening 0.05, end of the
+  /// aortic forward flow 0.35 (V 50, P 95), end of the window.
+  void window_0_ejects() {
+    begin(0.0, 1.0);
+    mitral_flow_ends(0.02, lv(120));
+    aortic_opens(0.05);
+    aortic_flow_ends(0.35, lv(50, 95));
+    end();
+  }
 
   std::vector<BeatMeasurements> done;
 
@@ -313,11 +322,7 @@ TEST(BeatRecorderPairing, WithoutAMitralClosureInBetweenTheBeatHasNoEndDiastole)
   // earlier filling); "preceding" pairs beat 0 with it (SV_0 = 70) and beat 1 with none.
   for (const auto pairing : {EndDiastolePairing::following, EndDiastolePairing::preceding}) {
     Feed f(ClosureDefinition::flow, pairing);
-    f.begin(0.0, 1.0);
-    f.mitral_flow_ends(0.02, lv(120));
-    f.aortic_opens(0.05);
-    f.aortic_flow_ends(0.35, lv(50, 95));
-    f.end();
+    f.window_0_ejects();
     f.begin(1.0, 1.0);
     f.aortic_opens(1.05);
     f.aortic_flow_ends(1.35, lv(45, 95));
@@ -351,11 +356,7 @@ TEST(BeatRecorderIncomplete, ABeatWithoutEjectionHasNeitherAndIsReportedAtItsEnd
   // closure (1.5, V 110) but no aortic opening; window 2 ejects (AO 2.05).
   for (const auto pairing : {EndDiastolePairing::following, EndDiastolePairing::preceding}) {
     Feed f(ClosureDefinition::flow, pairing);
-    f.begin(0.0, 1.0);
-    f.mitral_flow_ends(0.02, lv(120));
-    f.aortic_opens(0.05);
-    f.aortic_flow_ends(0.35, lv(50, 95));
-    f.end();
+    f.window_0_ejects();
     f.begin(1.0, 1.0);
     f.mitral_flow_ends(1.5, lv(110));
     EXPECT_EQ(f.done.size(), 0u);
