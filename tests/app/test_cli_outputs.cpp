@@ -461,6 +461,38 @@ TEST_F(CliOutputs, StudyAtOtherRatesRemovesTheEarlierRates) {
   EXPECT_TRUE(fs::is_directory(out / "hr_90"));
 }
 
+// A study killed between naming a file and renaming it leaves ".NAME.tmp-PID-N" (AtomicFile;
+// tests/app/test_cli_kills.cpp). The next command in that directory removes the temporaries of
+// writers that are gone, at the top and in the rate directories, and keeps a live writer's and
+// the user's own hidden files.
+TEST_F(CliOutputs, NextCommandRemovesTheTemporariesOfAKilledWriter) {
+  const fs::path out = root_ / "study";
+  const auto study = [&] {
+    const RunResult r =
+        run_afsim({"study", "--hr", "70", "--beats", "4", "--transient", "1", "--trace-beats", "0",
+                   "--no-figures", "--quiet", "--out", out.string()},
+                  root_);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  };
+  study();
+  // A pid no process has: a child that has exited and been reaped.
+  const pid_t dead = ::fork();
+  if (dead == 0) ::_exit(0);
+  ASSERT_GT(dead, 0);
+  ASSERT_EQ(::waitpid(dead, nullptr, 0), dead);
+  const std::string d = std::to_string(dead), live = std::to_string(::getpid());
+  const std::vector<fs::path> gone = {out / (".table1.csv.tmp-" + d + "-0"),
+                                      out / "hr_70" / (".beats.csv.tmp-" + d + "-3")};
+  const std::vector<fs::path> kept = {out / (".fidelity.csv.tmp-" + live + "-1"),  // alive
+                                      out / ".notes.tmp-draft", out / ".tmp-1-2",
+                                      out / "hr_70" / ".my.tmp-12x-1"};
+  for (const auto& f : gone) std::ofstream(f) << "half";
+  for (const auto& f : kept) std::ofstream(f) << "mine";
+  study();
+  for (const auto& f : gone) EXPECT_FALSE(fs::exists(f)) << f;
+  for (const auto& f : kept) EXPECT_TRUE(fs::exists(f)) << f;
+}
+
 // A method run looser than its validated tolerances is said so (solver/validated_tolerances.hpp).
 TEST_F(CliOutputs, MethodOutsideItsValidatedToleranceIsAWarning) {
   run_ok("dopri5", "7", {"--quiet", "--set", "solver.method=\"dopri5\""});

@@ -12,6 +12,7 @@
 #include <stdexcept>
 #include <streambuf>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -21,6 +22,10 @@ class OutputError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+/// The pid in an AtomicFile's temporary name ".<name>.tmp-<pid>-<n>", or 0 if `file_name` is
+/// not such a name (a user's file, however it is called otherwise).
+long atomic_file_writer_pid(std::string_view file_name);
 
 /// A buffered streambuf over a file descriptor that keeps the errno of its first failed write
 /// (std::ofstream loses it), after which it discards everything.

@@ -1,6 +1,7 @@
 #include "afsim/output/output_directory.hpp"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -110,7 +111,40 @@ long flock_holder(const struct stat& st) {
   return 0;
 }
 
+/// A temporary of a writer that is gone: its pid is not this process's and no process has it.
+bool is_dead_writers_temporary(const fs::directory_entry& e) {
+  std::error_code ec;
+  if (!e.is_regular_file(ec)) return false;
+  const long pid = atomic_file_writer_pid(e.path().filename().string());
+  if (pid <= 0 || pid == static_cast<long>(::getpid())) return false;
+  return ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH;
+}
+
+void remove_dead_temporaries_in(const fs::path& dir, bool whole_tree) {
+  std::error_code ec;
+  std::vector<fs::path> dead, subdirectories;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    if (is_dead_writers_temporary(e)) {
+      dead.push_back(e.path());
+      continue;
+    }
+    std::error_code dir_ec;
+    if (!e.is_directory(dir_ec) || e.is_symlink(dir_ec)) continue;
+    const std::string name = e.path().filename().string();
+    bool owned = whole_tree || is_rate_directory(e.path());
+    for (const auto& o : ownerships()) owned = owned || contains(o.entries, name);
+    if (owned) subdirectories.push_back(e.path());
+  }
+  for (const auto& p : dead) fs::remove(p, ec);
+  for (const auto& d : subdirectories) remove_dead_temporaries_in(d, true);
+}
+
 }  // namespace
+
+void remove_dead_writers_temporaries(const fs::path& dir) {
+  std::error_code ec;
+  if (fs::is_directory(dir, ec)) remove_dead_temporaries_in(dir, false);
+}
 
 OutputDirectoryLock::OutputDirectoryLock(const fs::path& dir) {
   fd_ = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
@@ -176,6 +210,7 @@ void remove_stale_outputs(const fs::path& dir, OutputCommand command, bool force
                           const std::set<std::string>& written_rates) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) return;
+  remove_dead_writers_temporaries(dir);
   std::vector<fs::path> stale;
   for (const auto& e : fs::directory_iterator(dir, ec)) {
     const std::string name = e.path().filename().string();

@@ -48,12 +48,20 @@ class OutputDirectoryLock {
   int fd_ = -1;
 };
 
+/// Removes the temporaries (".<name>.tmp-<pid>-<n>", AtomicFile) that a killed afsim left in
+/// `dir` and in the directories afsim owns under it (hr_<rate>/, af/, nsr/, cases/, figures/):
+/// those of a pid that is no longer running. A live writer's (this process's, or one writing a
+/// directory nested in this one) are kept; the user's files are never touched. Called by
+/// remove_stale_outputs and by a sweep's --resume, each under the directory's lock.
+void remove_dead_writers_temporaries(const std::filesystem::path& dir);
+
 /// Before `command` commits `written` (entry names directly under dir: "beats.csv",
 /// "hr_75", ...; never "figures", which is drawn anew): removes every entry that an afsim command
 /// owns and that is not in `written` (only `command`'s own, unless the directory was claimed with
 /// force). Inside compare's af/ and nsr/, the hr_<rate>/ directories not written are removed as
-/// well (`written_rates`: the names of the heart-rate directories written there). Throws
-/// OutputError naming an entry that cannot be removed.
+/// well (`written_rates`: the names of the heart-rate directories written there), and so are
+/// the temporaries of killed writers (remove_dead_writers_temporaries). Throws OutputError
+/// naming an entry that cannot be removed.
 void remove_stale_outputs(const std::filesystem::path& dir, OutputCommand command, bool force,
                           const std::set<std::string>& written,
                           const std::set<std::string>& written_rates = {});

@@ -331,14 +331,7 @@ SweepResult run_sweep(const SweepPlan& plan, const SweepSettings& settings) {
     // (AtomicFile's ".<name>.tmp-*"): the records in cases/, and cases.csv and manifest.json,
     // which the sweep rewrites as it goes (found by the kill test, tests/app/test_cli_kills.cpp).
     // The lock is held: no other afsim writes here.
-    for (const auto& d : {plan.out, plan.out / "cases"}) {
-      std::error_code ec;
-      for (const auto& e : std::filesystem::directory_iterator(d, ec)) {
-        const std::string name = e.path().filename().string();
-        if (name.starts_with(".") && name.find(".tmp-") != std::string::npos)
-          std::filesystem::remove(e.path(), ec);
-      }
-    }
+    remove_dead_writers_temporaries(plan.out);
   } else {
     std::error_code ec;
     if (std::filesystem::exists(manifest_path, ec))
