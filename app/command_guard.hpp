@@ -34,8 +34,8 @@ inline void require_gnuplot_before_simulating(const std::string& alternative) {
 /// A warning on stderr (not an error: the run goes on) when the integration method runs looser
 /// than its validated tolerances (solver/validated_tolerances.hpp).
 inline void warn_if_tolerance_unvalidated(const Parameters& p) {
-  if (const auto w = tolerance_warning(p.solver)) {
-    const ValidatedTolerance v = validated_tolerance(p.solver.method);
+  if (const auto w = tolerance_warning(p)) {
+    const ValidatedTolerance v = validated_tolerance(p);
     std::cerr << "afsim: warning: " << *w << ": add --set solver.rtol=" << v.rtol
               << " --set solver.atol=" << v.atol << '\n';
   }

@@ -109,8 +109,8 @@ Parameters resolve_parameters(const ModelArgs& a) {
 
 void warn_if_tolerance_unvalidated(const Parameters& p) {
   // As the CLI warns (app/command_guard.hpp), in Python's terms.
-  if (const auto w = tolerance_warning(p.solver)) {
-    const ValidatedTolerance v = validated_tolerance(p.solver.method);
+  if (const auto w = tolerance_warning(p)) {
+    const ValidatedTolerance v = validated_tolerance(p);
     std::ostringstream os;
     os << *w << ": pass set={\"solver.rtol\": " << v.rtol << ", \"solver.atol\": " << v.atol << "}";
     py::module_::import("warnings")

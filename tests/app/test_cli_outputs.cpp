@@ -513,4 +513,27 @@ TEST_F(CliOutputs, MethodOutsideItsValidatedToleranceIsAWarning) {
   }
 }
 
+// With ideal valves the validated tolerances are tighter (P_lves at the flow closure): the
+// default Rodas4 setting warns there, and names the setting that passes.
+TEST_F(CliOutputs, IdealValvesHaveTheirOwnValidatedTolerance) {
+  const std::vector<std::string> ideal = {"--quiet", "--set", "valves.model=\"ideal\"", "--set",
+                                          "simulation.closure=\"auto\""};
+  run_ok("ideal", "7", ideal);
+  EXPECT_NE(last_.err.find("afsim: warning: solver.method = \"rodas4\" runs at rtol 0.0001, atol "
+                           "0.0001, looser than its validated rtol 1e-05, atol 1e-06 with ideal "
+                           "valves"),
+            std::string::npos)
+      << last_.err;
+  EXPECT_NE(last_.err.find("add --set solver.rtol=1e-05 --set solver.atol=1e-06"),
+            std::string::npos)
+      << last_.err;
+  std::vector<std::string> tight = ideal;
+  for (const char* kv : {"solver.rtol=1e-5", "solver.atol=1e-6"}) {
+    tight.push_back("--set");
+    tight.push_back(kv);
+  }
+  run_ok("ideal-validated", "7", tight);
+  EXPECT_EQ(last_.err.find("warning: solver.method"), std::string::npos) << last_.err;
+}
+
 }  // namespace

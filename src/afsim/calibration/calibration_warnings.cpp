@@ -10,9 +10,9 @@
 namespace afsim {
 
 std::optional<std::string> calibration_tolerance_warning(const CalibrationFile& file) {
-  const auto w = tolerance_warning(file.base_parameters.solver);
+  const auto w = tolerance_warning(file.base_parameters);
   if (!w) return std::nullopt;
-  const ValidatedTolerance v = validated_tolerance(file.base_parameters.solver.method);
+  const ValidatedTolerance v = validated_tolerance(file.base_parameters);
   std::ostringstream os;
   os << *w << ": set solver.rtol = " << v.rtol << " and solver.atol = " << v.atol
      << " in the base config";
