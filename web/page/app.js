@@ -141,7 +141,7 @@ function newSide(name) {
   const side = {name, run, config, sets, error: run.error(), done: false, beats: [],
                 trace: {tS: [], pLv: [], pSas: [], pLa: [], vLv: []}, summary: null,
                 stepMs: 0, simulatedBeats: 0, wallStart: performance.now(), wallMs: 0,
-                toml: ''};
+                toml: '', hist: new Array(HIST_BINS).fill(0), stats: []};
   if (side.error) {
     side.done = true;
   } else {
@@ -172,7 +172,10 @@ function stepSide(side) {
   const t0 = performance.now();
   const r = side.run.step(1);
   side.stepMs += performance.now() - t0;
-  for (const b of r.beats) side.beats.push(b);
+  for (const b of r.beats) {
+    side.beats.push(b);
+    countBeat(side, b);
+  }
   side.simulatedBeats = r.simulated;
   appendTrace(side, r.trace);
   if (r.error) {
@@ -221,17 +224,29 @@ function frame(gen) {
 
 // ---- statistics for the table while running ----
 
-function runningStats(side, index) {
-  let n = 0, mean = 0, m2 = 0;
-  for (const b of side.beats) {
-    const x = b.values[index];
+// Kept up to date as beats arrive (countBeat), so that a frame costs the same after 20 beats
+// as after 5000: the histogram's counts and, per index, Welford's running mean and M2 over the
+// finite values, in beat order (the numbers of a pass over all beats, to the bit).
+const HIST_LO_S = 0.2, HIST_HI_S = 2.0, HIST_WIDTH_S = 0.05;
+const HIST_BINS = Math.round((HIST_HI_S - HIST_LO_S) / HIST_WIDTH_S);
+
+function countBeat(side, b) {
+  const k = Math.min(HIST_BINS - 1, Math.max(0, Math.floor((b.rrS - HIST_LO_S) / HIST_WIDTH_S)));
+  side.hist[k]++;
+  for (let i = 0; i < b.values.length; ++i) {
+    const x = b.values[i];
     if (!Number.isFinite(x)) continue;
-    ++n;
-    const d = x - mean;
-    mean += d / n;
-    m2 += d * (x - mean);
+    const st = side.stats[i] || (side.stats[i] = {n: 0, mean: 0, m2: 0});
+    ++st.n;
+    const d = x - st.mean;
+    st.mean += d / st.n;
+    st.m2 += d * (x - st.mean);
   }
-  return {mean, sd: n > 1 ? Math.sqrt(m2 / (n - 1)) : NaN, count: n};
+}
+
+function runningStats(side, index) {
+  const st = side.stats[index] || {n: 0, mean: 0, m2: 0};
+  return {mean: st.mean, sd: st.n > 1 ? Math.sqrt(st.m2 / (st.n - 1)) : NaN, count: st.n};
 }
 
 function formatNumber(x) {
@@ -288,21 +303,10 @@ function drawPressures(plot, side) {
 }
 
 function drawHistogram() {
-  const width = 0.05;
-  const lo = 0.2, hi = 2.0;
-  const n = Math.round((hi - lo) / width);
-  const x = [], af = new Array(n).fill(0), nsr = new Array(n).fill(0);
-  for (let i = 0; i < n; ++i) x.push(+(lo + (i + 0.5) * width).toFixed(3));
-  const fill = (side, counts) => {
-    if (!side) return;
-    for (const b of side.beats) {
-      const k = Math.min(n - 1, Math.max(0, Math.floor((b.rrS - lo) / width)));
-      counts[k]++;
-    }
-  };
-  fill(page.sides.af, af);
-  fill(page.sides.nsr, nsr);
-  plots.hist.setData([x, af, nsr]);
+  const x = [];
+  for (let i = 0; i < HIST_BINS; ++i) x.push(+(HIST_LO_S + (i + 0.5) * HIST_WIDTH_S).toFixed(3));
+  const counts = (side) => (side ? side.hist.slice() : new Array(HIST_BINS).fill(0));
+  plots.hist.setData([x, counts(page.sides.af), counts(page.sides.nsr)]);
 }
 
 function drawLoops(canvas, side, color) {
