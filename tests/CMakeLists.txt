@@ -68,12 +68,14 @@ foreach(src IN LISTS AFSIM_TEST_SOURCES)
     set(cost 60)  # a six-parameter fit against Table 1, about 15 s (docs/calibration-table1.md)
   endif()
   if(AFSIM_SANITIZE)
-    # The six-parameter known truth is a fit of 28 evaluations (about 35 s of CPU under ASan)
-    # through the same code as the two-parameter fits that run here: it checks numbers, which
-    # the normal build does.
+    # The six-parameter known truth (a fit of 28 evaluations, about 35 s of CPU under ASan), the
+    # non-identifiable pair (15 s) and the noise coverage (8 s) run through the same code as the
+    # fits that stay here (a recovery, a failed evaluation, a failed start): they check numbers,
+    # which the normal build does.
     set(filter "")
     if(name STREQUAL "test_calibration_fit")
-      set(filter "--gtest_filter=-*SixParameters*")
+      set(filter
+          "--gtest_filter=-*SixParameters*:*TwoResistancesInSeries*:*WithNoiseTheIntervalsCover*")
     endif()
     add_test(NAME ${name} COMMAND ${name} --gtest_brief=1 ${filter})
     set_tests_properties(${name} PROPERTIES LABELS "${label}" COST ${cost})
