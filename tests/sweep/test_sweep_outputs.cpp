@@ -128,6 +128,27 @@ TEST(SensitivityDrops, CountFailedRunsAndTheBaseSamplesTheyLeaveOut) {
   EXPECT_TRUE(sensitivity_drops(spec(2), records(2, {0, 1, 2, 3, 4, 5, 6, 7})).no_estimate());
 }
 
+TEST(SensitivityTable, AnOutputThatDoesNotVaryIsSaidToHaveNoIndices) {
+  // Every case gives every index the same mean: no variance, so S1 and ST are 0/0.
+  auto same = records(5, {});
+  for (auto& r : same)
+    for (auto& x : r.indexes) x = {4.0, 0.1, 3};
+  const auto rows = sensitivity_table(spec(5), same);
+  ASSERT_FALSE(rows.empty());
+  EXPECT_EQ(rows[0].indices.variance, 0.0);
+  EXPECT_TRUE(std::isnan(rows[0].indices.first[0].value));
+  const std::string md = sensitivity_markdown(spec(5), rows, sensitivity_drops(spec(5), same));
+  EXPECT_NE(md.find("The output takes one value over the whole design: none of the parameters "
+                    "moves it, and its indices are undefined (nan)."),
+            std::string::npos)
+      << md;
+  // An output that varies has no such line.
+  const auto varied = sensitivity_table(spec(5), records(5, {}));
+  EXPECT_EQ(sensitivity_markdown(spec(5), varied, sensitivity_drops(spec(5), records(5, {})))
+                .find("takes one value"),
+            std::string::npos);
+}
+
 TEST(SensitivityFigure, UnknownOutputsAreRefusedWithTheList) {
   EXPECT_NO_THROW(check_sensitivity_figure_outputs({"SV", "SW_PVA"}));
   try {

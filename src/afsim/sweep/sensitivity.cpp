@@ -157,8 +157,12 @@ std::string sensitivity_markdown(const SensitivitySpec& spec,
     os << "\nFailed runs: " << drops.summary() << ".\n";
   for (const auto& row : rows) {
     os << "\n## " << row.output << " (" << row.unit << "), variance " << std::setprecision(4)
-       << row.indices.variance << ", " << row.indices.n_used
-       << " base samples used\n\n| parameter | S1 | " << pct << " % CI | ST | " << pct
+       << row.indices.variance << ", " << row.indices.n_used << " base samples used\n\n";
+    // A share of no variance is no number: say why the row's indices are nan.
+    if (row.indices.variance == 0)
+      os << "The output takes one value over the whole design: none of the parameters moves it, "
+            "and its indices are undefined (nan).\n\n";
+    os << "| parameter | S1 | " << pct << " % CI | ST | " << pct
        << " % CI |\n|---|---|---|---|---|\n";
     for (std::size_t i = 0; i < spec.ranges.size(); ++i) {
       const auto& f = row.indices.first[i];
