@@ -4,9 +4,9 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <algorithm>
 #include <atomic>
 #include <cerrno>
+#include <charconv>
 #include <cstring>
 #include <system_error>
 
@@ -74,18 +74,14 @@ std::streamsize FdStreamBuf::xsputn(const char* s, std::streamsize n) {
 long atomic_file_writer_pid(std::string_view name) {
   const std::size_t mark = name.rfind(".tmp-");
   if (name.size() < 2 || name[0] != '.' || mark == std::string_view::npos || mark < 2) return 0;
-  const std::string_view rest = name.substr(mark + 5);  // "<pid>-<n>"
-  const std::size_t dash = rest.find('-');
-  if (dash == std::string_view::npos || dash == 0 || dash + 1 == rest.size()) return 0;
-  const auto digits = [](std::string_view d) {
-    return !d.empty() &&
-           std::all_of(d.begin(), d.end(), [](char c) { return c >= '0' && c <= '9'; });
-  };
-  const std::string_view pid = rest.substr(0, dash);
-  if (!digits(pid) || !digits(rest.substr(dash + 1)) || pid.size() > 9) return 0;
-  long value = 0;
-  for (const char c : pid) value = value * 10 + (c - '0');
-  return value;
+  const char* const end = name.data() + name.size();
+  const char* const first = name.data() + mark + 5;  // "<pid>-<n>"
+  int pid = 0;                                       // a pid_t: a number past its range is no pid
+  unsigned long n = 0;
+  const auto [dash, pid_ec] = std::from_chars(first, end, pid);
+  if (pid_ec != std::errc{} || pid <= 0 || dash == end || *dash != '-') return 0;
+  const auto [last, n_ec] = std::from_chars(dash + 1, end, n);  // unsigned: no sign accepted
+  return n_ec == std::errc{} && last == end ? pid : 0;
 }
 
 AtomicFile::AtomicFile(std::filesystem::path target) : target_(std::move(target)) {

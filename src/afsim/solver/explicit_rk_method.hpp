@@ -186,16 +186,8 @@ class ExplicitRkMethod {
       k1_valid_ = true;
     }
     if (h_proposed_ <= 0) {
-      // dopri5.f bounds HINIT by HMAX (default XEND - X); here by both.
-      const double h_bound =
-          settings_.h_max_s > 0 ? std::min(settings_.h_max_s, t_limit - t_) : t_limit - t_;
-      if (settings_.h_initial_s > 0) {
-        h_proposed_ = settings_.h_initial_s;
-      } else {
-        h_proposed_ = initial_step_estimate<N>(sys, t_, y_, k_[0], settings_.rtol, settings_.atol,
-                                               5, h_bound, ys_, k_[1]);
-        ++counters_.rhs_evaluations;
-      }
+      // dopri5.f bounds HINIT by HMAX (default XEND - X); first_step by both.
+      h_proposed_ = first_step<N>(sys, t_, y_, k_[0], settings_, 5, t_limit, ys_, k_[1], counters_);
       if (!std::isfinite(h_proposed_)) return StepStatus::non_finite;
     }
     if (settings_.h_max_s > 0) h_proposed_ = std::min(h_proposed_, settings_.h_max_s);

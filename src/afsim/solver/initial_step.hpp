@@ -8,7 +8,8 @@
 //   h = min(100 h0, h1, h_bound).
 // `order` is dopri5.f's IORD, the order of the method (5 for DP5; 4 for Rodas4, whose
 // controller exponent 1 / (embedded order + 1) is the same 1/4). h_bound is the smaller of
-// h_max (if any) and the distance to t_limit. The caller counts the evaluation.
+// h_max (if any) and the distance to t_limit. The caller counts the evaluation; first_step()
+// below is what the methods call.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -46,6 +47,22 @@ double initial_step_estimate(S& sys, double t, const std::array<double, N>& y0,
   const double der12 = std::max(std::fabs(der2), std::sqrt(dnf));
   const double h1 = der12 <= 1e-15 ? std::max(1e-6, h * 1e-3) : std::pow(0.01 / der12, 1.0 / order);
   return std::min({100 * h, h1, h_bound});
+}
+
+/// The first step of a one-step method at (t, y0), f0 = f(t, y0), towards t_limit:
+/// settings.h_initial_s if set, else initial_step_estimate bounded by h_max (if any) and the
+/// distance to t_limit, counting its evaluation of f in `counters`. Non-finite if f was.
+template <std::size_t N, OdeSystem S>
+double first_step(S& sys, double t, const std::array<double, N>& y0,
+                  const std::array<double, N>& f0, const OneStepSettings<N>& settings, int order,
+                  double t_limit, std::array<double, N>& y_trial, std::array<double, N>& f_trial,
+                  OneStepCounters& counters) {
+  if (settings.h_initial_s > 0) return settings.h_initial_s;
+  const double h_bound =
+      settings.h_max_s > 0 ? std::min(settings.h_max_s, t_limit - t) : t_limit - t;
+  ++counters.rhs_evaluations;
+  return initial_step_estimate<N>(sys, t, y0, f0, settings.rtol, settings.atol, order, h_bound,
+                                  y_trial, f_trial);
 }
 
 }  // namespace afsim

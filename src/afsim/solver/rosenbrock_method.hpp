@@ -123,16 +123,8 @@ class RosenbrockMethod {
 
     double h = h_;
     if (!(h > 0)) {
-      if (settings_.h_initial_s > 0) {
-        h = settings_.h_initial_s;
-      } else {
-        const double h_bound =
-            settings_.h_max_s > 0 ? std::min(settings_.h_max_s, t_limit - t_) : t_limit - t_;
-        h = initial_step_estimate<N>(sys, t_, y_, f0_, settings_.rtol, settings_.atol, kTab.order,
-                                     h_bound, arg_, fi_);
-        ++counters_.rhs_evaluations;
-        if (!std::isfinite(h)) return StepStatus::non_finite;
-      }
+      h = first_step<N>(sys, t_, y_, f0_, settings_, kTab.order, t_limit, arg_, fi_, counters_);
+      if (!std::isfinite(h)) return StepStatus::non_finite;
     }
     if (settings_.h_max_s > 0) h = std::min(h, settings_.h_max_s);
     bool rejected = false;
